@@ -1,0 +1,123 @@
+"""The reference point generator (paper, section Reference Points Generator).
+
+- p^L = p*_k, the placing point: a template point about δ_l from the j_B axis (|x| ≈ δ_l) on
+  the active arm's side, beyond the part already packed;
+- p^G = p̂_k, the grasping point: its arc-length correspondence on the skeleton P^O;
+- p^F, the fixing point: of the two template points about δ_f from p^L (one before it, one
+  after it along the template), the one on the assistant arm's side of p^L.
+
+Where the paper is silent leobt decides, and says so here:
+- "beyond the packed part" means at least ``min_advance_m`` of arc past the split point p*_s,
+  so that each cycle folds the object around a new semicircle (with the paper's δ_l = 50 mm
+  for PEF-972 in 270x207x80 this picks the crossings at 185, 413 and 720 mm of arc, the paper's
+  three placing points);
+- when no crossing remains on the active side, p^L is the template's last point: the end;
+- when both or neither p^F candidates lie on the assistant's side, the one before p^L (on the
+  part already placed) is taken.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from leobt.arms import Arm
+from leobt.geometry.correspondence import cumulative_length, point_at_length_to_end
+from leobt.geometry.frames import frame_yaw, object_frames, template_frames
+from leobt.geometry.pose import Pose4, gripper_yaw
+from leobt.geometry.template import Template
+
+
+@dataclass(frozen=True)
+class ReferenceParameters:
+    """δ_l, δ_f (paper values for PEF-972: 50 mm and 100 mm) and the minimum advance per cycle."""
+
+    delta_l_m: float = 0.050
+    delta_f_m: float = 0.100
+    min_advance_m: float = 0.150
+
+
+@dataclass(frozen=True)
+class ReferencePoints:
+    """The three reference points and their reference poses x* = [x*, y*, z*, θ*]."""
+
+    k: int  # template index of p^L (0-based)
+    f: int  # template index of p^F (0-based)
+    placing: Pose4  # x* at p^L, from the template frame {F}
+    grasping: Pose4  # x* at p^G, from the object frame {F_O}
+    fixing: Pose4  # x* at p^F, from {F}
+    active: Arm
+    is_end: bool  # p^L is the template's last point: this cycle places the object's end
+
+
+def _yaw_at(frames: np.ndarray, index: int) -> float:
+    """The gripper's θ from the frame at an index (the last point uses the frame before it)."""
+    frame = frames[min(index, len(frames) - 1)]
+    return gripper_yaw(np.array([np.cos(frame_yaw(frame)), np.sin(frame_yaw(frame))]))
+
+
+def placing_index(template: Template, s: int, active: Arm, params: ReferenceParameters) -> int:
+    """k for p^L: the first crossing of x = side·δ_l at least ``min_advance`` past p*_s."""
+    x = template.points[:, 0] - active.side * params.delta_l_m
+    start_s = template.arclength[s - 1] if s > 0 else 0.0
+    crossing = np.nonzero(x[:-1] * x[1:] <= 0)[0]
+    for i in crossing:
+        k = int(i if abs(x[i]) <= abs(x[i + 1]) else i + 1)
+        if k >= s and template.arclength[k] - start_s >= params.min_advance_m - 1e-9:
+            return k
+    return template.count - 1
+
+
+def fixing_index(template: Template, k: int, active: Arm, delta_f_m: float) -> int:
+    """Index of p^F: the δ_f candidate before or after p^L on the assistant's side of p^L."""
+    distance = np.linalg.norm(template.points[:, :2] - template.points[k, :2], axis=1)
+    before = np.nonzero((distance >= delta_f_m) & (np.arange(template.count) < k))[0]
+    after = np.nonzero((distance >= delta_f_m) & (np.arange(template.count) > k))[0]
+    candidates = ([int(before[-1])] if len(before) else []) + ([int(after[0])] if len(after) else [])
+    if not candidates:
+        return 0
+    assistant_side = active.other.side
+    on_side = [c for c in candidates if (template.points[c, 0] - template.points[k, 0]) * assistant_side > 0]
+    return on_side[0] if len(on_side) == 1 else candidates[0]
+
+
+def reference_points(
+    template: Template,
+    s: int,
+    skeleton: np.ndarray,
+    active: Arm,
+    params: ReferenceParameters = ReferenceParameters(),
+) -> ReferencePoints:
+    """p^L, p^G, p^F and their poses for the cycle whose packed split is s.
+
+    ``skeleton`` is P^O (N, 3), centre-line points ordered towards the object's free end p^O_N.
+    """
+    skeleton = np.asarray(skeleton, dtype=float)
+    if len(skeleton) < 2:
+        raise ValueError("the skeleton P^O needs at least two points to place a grasp")
+    k = placing_index(template, s, active, params)
+    f = fixing_index(template, k, active, params.delta_f_m)
+    frames = template_frames(template.points)
+    # p̂_k: clamp to the skeleton's length so a slightly short estimate still gives a grasp.
+    length_to_end = min(float(template.length_to_end[k]), float(cumulative_length(skeleton)[-1]))
+    p_g = point_at_length_to_end(skeleton, np.array([length_to_end]))[0]
+    along = cumulative_length(skeleton)
+    g = int(np.clip(np.searchsorted(along, along[-1] - length_to_end), 0, len(skeleton) - 2))
+    grasp_yaw = _yaw_at(object_frames(skeleton), g)
+    p_l, p_f = template.points[k], template.points[f]
+    return ReferencePoints(
+        k=k,
+        f=f,
+        placing=Pose4(p_l[0], p_l[1], p_l[2], _yaw_at(frames, k)),
+        grasping=Pose4(p_g[0], p_g[1], p_g[2], grasp_yaw),
+        fixing=Pose4(p_f[0], p_f[1], p_f[2], _yaw_at(frames, f)),
+        active=active,
+        is_end=k == template.count - 1,
+    )
+
+
+def nearest_arm(skeleton: np.ndarray, arm_bases_xy: dict[Arm, np.ndarray]) -> Arm:
+    """r: the arm whose base is nearer to the object's part outside the box (its centroid)."""
+    centroid = np.asarray(skeleton, dtype=float)[:, :2].mean(axis=0)
+    return min(arm_bases_xy, key=lambda arm: float(np.linalg.norm(np.asarray(arm_bases_xy[arm]) - centroid)))
