@@ -9,9 +9,11 @@
 Where the paper is silent leobt decides, and says so here:
 - "beyond the packed part" means at least ``min_advance_m`` of arc past the split point p*_s,
   so that each cycle folds the object around a new semicircle (with the paper's δ_l = 50 mm
-  for PEF-972 in 270x207x80 this picks the crossings at 185, 413 and 720 mm of arc, the paper's
-  three placing points);
-- when no crossing remains on the active side, p^L is the template's last point: the end;
+  for PEF-972 in 270x207x80 with M = 150 this picks k = 28, 63, 110 (0-based), where the paper
+  reports k = 26, 64, 110 for its three cycles; leobt then needs a fourth cycle for the last
+  254 mm, which the paper's third cycle packs without saying how);
+- when no crossing remains on the active side, or the one found would leave a tail shorter
+  than ``min_advance_m``, p^L is the template's last point: this cycle places the end;
 - when both or neither p^F candidates lie on the assistant's side, the one before p^L (on the
   part already placed) is taken.
 """
@@ -65,6 +67,8 @@ def placing_index(template: Template, s: int, active: Arm, params: ReferencePara
     for i in crossing:
         k = int(i if abs(x[i]) <= abs(x[i + 1]) else i + 1)
         if k >= s and template.arclength[k] - start_s >= params.min_advance_m - 1e-9:
+            if template.length_to_end[k] < params.min_advance_m:
+                break  # a tail shorter than one advance: place the end itself instead
             return k
     return template.count - 1
 

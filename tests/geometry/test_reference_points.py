@@ -1,0 +1,62 @@
+"""The reference point generator: p^L at δ_l from j_B, p^F at δ_f from p^L, p^G on the skeleton."""
+
+import numpy as np
+import pytest
+
+from leobt.arms import Arm
+from leobt.catalog import parse_box, parse_object
+from leobt.geometry.reference_points import ReferenceParameters, nearest_arm, reference_points
+from leobt.geometry.template import spiral_template
+
+BOX, PEF = parse_box("270x207x80"), parse_object("PEF-972")
+PARAMS = ReferenceParameters(delta_l_m=0.05, delta_f_m=0.10)
+
+
+def straight_skeleton(length: float, count: int = 200) -> np.ndarray:
+    """A rod lying straight in front of the box, ordered towards its free end at −x."""
+    x = np.linspace(0.135, 0.135 - length, count)
+    return np.column_stack([x, np.full(count, -0.17), np.full(count, 0.019)])
+
+
+@pytest.mark.parametrize("arm", [Arm.LEFT, Arm.RIGHT])
+def test_placing_point_is_delta_l_from_j_b_on_the_active_side(arm):
+    template = spiral_template(BOX, PEF, points=150)
+    refs = reference_points(template, 0, straight_skeleton(PEF.length_m), arm, PARAMS)
+    assert refs.placing.x * arm.side > 0
+    assert abs(abs(refs.placing.x) - PARAMS.delta_l_m) <= template.spacing_m
+
+
+def test_fixing_point_is_delta_f_from_the_placing_point_on_the_assistant_side():
+    template = spiral_template(BOX, PEF, points=150)
+    refs = reference_points(template, 0, straight_skeleton(PEF.length_m), Arm.LEFT, PARAMS)
+    distance = np.hypot(refs.fixing.x - refs.placing.x, refs.fixing.y - refs.placing.y)
+    assert distance == pytest.approx(PARAMS.delta_f_m, abs=template.spacing_m)
+    assert refs.fixing.x > refs.placing.x  # the assistant (Right) side
+
+
+def test_grasping_point_has_the_same_length_to_the_end_as_the_placing_point():
+    template = spiral_template(BOX, PEF, points=150)
+    skeleton = straight_skeleton(PEF.length_m, 500)
+    refs = reference_points(template, 0, skeleton, Arm.LEFT, PARAMS)
+    to_end = np.hypot(refs.grasping.x - skeleton[-1, 0], refs.grasping.y - skeleton[-1, 1])
+    assert to_end == pytest.approx(template.length_to_end[refs.k], abs=1e-6)
+    assert refs.grasping.z == pytest.approx(0.019)
+    assert refs.grasping.theta == pytest.approx(0.0, abs=1e-9)  # along the rod, jaws across it
+
+
+def test_paper_placing_indices_for_pef_972():
+    # The paper reports k = {26, 64, 110} (1-based) for PEF-972 with δ_l = 50 mm, δ_f = 100 mm.
+    template = spiral_template(BOX, PEF, points=150)
+    skeleton = straight_skeleton(PEF.length_m)
+    ks, s = [], 0
+    for arm in (Arm.LEFT, Arm.LEFT, Arm.RIGHT):
+        refs = reference_points(template, s, skeleton, arm, PARAMS)
+        ks.append(refs.k + 1)
+        s = refs.k + 1
+    assert ks == pytest.approx([26, 64, 110], abs=3)
+
+
+def test_nearest_arm_is_the_one_closer_to_the_outside_part():
+    bases = {Arm.LEFT: np.array([-0.4, 0.0]), Arm.RIGHT: np.array([0.4, 0.0])}
+    assert nearest_arm(straight_skeleton(0.8), bases) is Arm.LEFT
+    assert nearest_arm(straight_skeleton(0.8) * [-1, 1, 1], bases) is Arm.RIGHT
