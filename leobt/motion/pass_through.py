@@ -1,0 +1,155 @@
+"""Pass-through states at interior waypoints, derived from the path's geometry.
+
+The waypoints are first given a speed profile ṡ_i along the path, the smallest of:
+
+- the per-axis velocity limits along the path tangent (the bisector of the incoming and
+  outgoing directions), and θ's limit for the rate dθ/ds the path asks for;
+- a corner speed: turning by φ leaves a lateral speed v·sin(φ/2) to cancel within the
+  deviation bound δ; a jerk-limited cancel of lateral speed u travels about u^1.5/√j, hence
+  u ≤ (δ²·j)^(1/3). This is a first guess: the chaining verifies the bound by sampling and
+  lowers the speed where it is exceeded;
+- what the arm can reach from the previous waypoint and shed before the next, starting and
+  ending at rest (forward and backward passes). Each segment's speed change is planned as a
+  jerk-limited change that starts and ends at zero tangential acceleration, so it needs
+  (v₁+v₂)/2 · 2√(Δv/j) of path (Δv/a + a/j once the acceleration limit is reached).
+
+Each pass-through state is then the path's: velocity ṡ·t along the tangent t (θ: ṡ·dθ/ds,
+at rest at a θ extremum) and the centripetal acceleration ṡ²·κ·n, with κ the curvature of
+the circle through w_{i−1}, w_i, w_{i+1}. Such consistent states keep ruckig's segments close
+to the path and to the profile's timing (each segment gets the profile's duration as its
+minimum). Every state satisfies |a| ≤ √(2·j·(v_max − |v|)) per axis, which ruckig needs of a
+start state.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from leobt.motion.limits import MotionLimits
+
+SPEED_MARGIN = 0.98
+"""Pass-through accelerations stay this fraction below their bound (numerical headroom)."""
+
+CHANGE_MARGIN = 0.8
+"""Speed changes between waypoints plan with this fraction of the acceleration and jerk."""
+
+AXIS_SPEED_FRACTION = 0.9
+"""Pass-through speeds stay this fraction below the per-axis velocity limits, leaving each
+axis room to accelerate along a curve between waypoints without hitting its limit."""
+
+_REVERSAL_RAD = math.radians(150)
+"""Turns sharper than this stop at the waypoint: passing would mean going back on oneself."""
+
+
+class PassThrough:
+    """The path's geometry at each waypoint, and the pass-through states for given speed caps.
+
+    The chaining lowers the cap of a waypoint whose segments break the deviation bound and
+    asks for the states again: the forward and backward passes then slow the neighbours too,
+    so the speed profile stays one the arm can follow.
+    """
+
+    def __init__(self, waypoints: np.ndarray, limits: MotionLimits, max_deviation_m: float) -> None:
+        count = len(waypoints)
+        self.limits = limits
+        v_max, a_max, j_max = limits.max_velocity, limits.max_acceleration, limits.max_jerk
+        steps = np.diff(waypoints[:, :3], axis=0)
+        self.lengths = np.linalg.norm(steps, axis=1)
+        turns = np.diff(waypoints[:, 3])
+        lateral = (max_deviation_m**2 * float(j_max[:3].min())) ** (1.0 / 3.0)
+        self.base_speed = np.zeros(count)
+        self.tangent = np.zeros((count, 3))
+        self.theta_slope = np.zeros(count)  # dθ/ds
+        self.normal_accel = np.zeros((count, 3))  # centripetal acceleration per unit speed²
+        self.reach = np.zeros(count)  # acceleration available along the tangent
+        self.jerk_reach = np.zeros(count)  # jerk available along the tangent
+        for i in range(1, count - 1):
+            len_in, len_out = self.lengths[i - 1], self.lengths[i]
+            if len_in < 1e-9 or len_out < 1e-9:
+                continue
+            d_in, d_out = steps[i - 1] / len_in, steps[i] / len_out
+            turn = math.acos(min(1.0, max(-1.0, float(d_in @ d_out))))
+            if turn > _REVERSAL_RAD:
+                continue
+            t = d_in + d_out
+            t /= np.linalg.norm(t)
+            if turns[i - 1] * turns[i] > 0:
+                self.theta_slope[i] = (turns[i - 1] + turns[i]) / (len_in + len_out)
+            along = np.abs([*t, self.theta_slope[i]])  # d[x, y, z, θ]/ds
+            with np.errstate(divide="ignore"):
+                v_axis = float(np.min(np.where(along > 1e-12, v_max / along, np.inf)))
+                self.reach[i] = float(np.min(np.where(along > 1e-12, a_max / along, np.inf)))
+                self.jerk_reach[i] = float(np.min(np.where(along > 1e-12, j_max / along, np.inf)))
+            v_corner = lateral / math.sin(turn / 2) if turn > 1e-9 else math.inf
+            self.base_speed[i] = AXIS_SPEED_FRACTION * min(v_axis, v_corner)
+            self.tangent[i] = t
+            chord = np.linalg.norm(waypoints[i + 1, :3] - waypoints[i - 1, :3])
+            bend = d_out - d_in
+            bend_norm = np.linalg.norm(bend)
+            if bend_norm > 1e-12 and chord > 1e-12:
+                self.normal_accel[i] = (2 * math.sin(turn) / chord) * bend / bend_norm
+
+    def speeds(self, cap: np.ndarray) -> np.ndarray:
+        """The speed profile ṡ at each waypoint under per-waypoint caps, at rest at the ends,
+        each speed reachable from its neighbours over the segment between them."""
+        speed = np.minimum(self.base_speed, cap)
+        count = len(speed)
+        for i in range(1, count - 1):
+            a, j = CHANGE_MARGIN * self.reach[i], CHANGE_MARGIN * self.jerk_reach[i]
+            speed[i] = min(speed[i], reachable_speed(speed[i - 1], self.lengths[i - 1], a, j))
+        for i in range(count - 2, 0, -1):
+            a, j = CHANGE_MARGIN * self.reach[i], CHANGE_MARGIN * self.jerk_reach[i]
+            speed[i] = min(speed[i], reachable_speed(speed[i + 1], self.lengths[i], a, j))
+        return speed
+
+    def states(self, speed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Velocities and accelerations (N, 4) for a speed profile; zero where it is at rest."""
+        count = len(speed)
+        velocity = np.zeros((count, 4))
+        acceleration = np.zeros((count, 4))
+        for i in range(1, count - 1):
+            if speed[i] <= 0:
+                continue
+            velocity[i] = [*(speed[i] * self.tangent[i]), speed[i] * self.theta_slope[i]]
+            accel = np.array([*(speed[i] ** 2 * self.normal_accel[i]), 0.0])
+            acceleration[i] = admissible_acceleration(velocity[i], accel, self.limits)
+        return velocity, acceleration
+
+
+def change_distance(v_from: float, v_to: float, a_max: float, j_max: float) -> float:
+    """Distance (m) a jerk-limited speed change from ``v_from`` to ``v_to`` needs when it
+    starts and ends at zero acceleration: the mean speed times the change's duration,
+    2·√(Δv/j) while the acceleration limit is not reached, Δv/a + a/j once it is."""
+    change = abs(v_to - v_from)
+    duration = 2 * math.sqrt(change / j_max) if change <= a_max**2 / j_max else change / a_max + a_max / j_max
+    return 0.5 * (v_from + v_to) * duration
+
+
+def reachable_speed(v_from: float, length: float, a_max: float, j_max: float) -> float:
+    """The highest speed reachable from ``v_from`` over ``length`` (bisection on
+    ``change_distance``, which grows with the target speed)."""
+    if length <= 0 or a_max <= 0 or j_max <= 0:
+        return v_from
+    low, high = v_from, v_from + 1.0
+    while change_distance(v_from, high, a_max, j_max) < length:
+        high += high - v_from
+    for _ in range(30):
+        middle = 0.5 * (low + high)
+        if change_distance(v_from, middle, a_max, j_max) <= length:
+            low = middle
+        else:
+            high = middle
+    return low
+
+
+def admissible_acceleration(velocity: np.ndarray, acceleration: np.ndarray, limits: MotionLimits) -> np.ndarray:
+    """``acceleration`` scaled down (direction kept) until every axis satisfies
+    |a| ≤ min(a_max, √(2·j·(v_max − |v|))), so ruckig can start a segment from this state."""
+    v_max, a_max, j_max = limits.max_velocity, limits.max_acceleration, limits.max_jerk
+    bound = SPEED_MARGIN * np.minimum(a_max, np.sqrt(2 * j_max * np.maximum(v_max - np.abs(velocity), 0.0)))
+    magnitude = np.abs(acceleration)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratios = np.where(magnitude > 1e-15, bound / magnitude, np.inf)
+    return acceleration * min(1.0, float(ratios.min()))
