@@ -18,11 +18,13 @@ from leobt.scenario import Scenario
 
 BUILTIN_BACKENDS: dict[str, str] = {
     "pybullet": "leobt.backends.pybullet.backend:PyBulletBackend",
+    "ur_rtde": "leobt.backends.ur_rtde.backend:URRTDEBackend",
 }
 
 # Capabilities declared without starting an engine, so trees are checked before anything runs.
 BUILTIN_CAPABILITIES: dict[str, frozenset[Capability]] = {
     "pybullet": frozenset(Capability),
+    "ur_rtde": frozenset({Capability.MOTION, Capability.GRIPPER, Capability.CAMERA}),
 }
 
 
