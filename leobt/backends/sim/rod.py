@@ -120,8 +120,13 @@ class RodDiscretization:
 
     @property
     def stable_step_s(self) -> float:
-        """A step below which the explicit springs stay stable: 0.3·sqrt(I_joint / 2k)."""
-        return 0.3 * math.sqrt(self.joint_inertia_kgm2 / (2 * self.joint_stiffness_nm_per_rad))
+        """A step at which the explicit springs stay stable: 0.6·sqrt(I_joint / 2k).
+
+        Measured in PyBullet (cantilever, clamped first joint 2k, Is 100): PEF-600 in 20
+        segments holds its shape up to 1.2e-3 s and freezes wrong at 1.4e-3 s; PEF-300 holds to
+        4e-4 s. This bound gives 7e-4 and 2.7e-4 s: a margin of ~1.5.
+        """
+        return 0.6 * math.sqrt(self.joint_inertia_kgm2 / (2 * self.joint_stiffness_nm_per_rad))
 
     def angular_damping(self, unscaled: float) -> float:
         """Angular damping for the scaled inertia: the unscaled coefficient / Is (same drag)."""
