@@ -1,0 +1,136 @@
+"""From a depth frame to the object's raw points in the box frame.
+
+Back-projects the pixels with a return, measures heights from the table (a RANSAC plane fitted
+beside the box when the pose may be slightly off, else z = 0 of the box frame), and removes
+what is not the object: the table and box floor (too low), arms and grippers (above the
+ceiling h_B + margin), the box walls (from the known box pose), and whatever lies beyond the
+workspace. Points near the image border or the workspace limit are kept aside so that an
+object cut by them can be recognised.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import open3d as o3d
+
+from leobt.catalog import Box
+from leobt.perception.config import PerceptionConfig
+from leobt.perception.frame import DepthFrame
+
+
+@dataclass(frozen=True)
+class RawCloud:
+    """Candidate object points (n, 3) in the box frame (m), z measured from the table.
+
+    ``footprint_m`` (n,) is each point's pixel size on the surface (depth / f), ``edge`` (e, 3)
+    the candidates lying at the image border or just beyond the workspace. Flying pixels (mixed returns at depth edges)
+are dropped first.
+    """
+
+    points: np.ndarray
+    footprint_m: np.ndarray
+    edge: np.ndarray
+    valid_fraction: float
+    table_plane: np.ndarray | None  # (a, b, c, d) with a·x + b·y + c·z + d = height, if fitted
+
+
+def _camera_rays(frame: DepthFrame) -> tuple[np.ndarray, np.ndarray]:
+    """Normalised image coordinates (x/z along u, y/z along v) of the pixel columns and rows."""
+    h, w = frame.shape
+    K = frame.K
+    return (np.arange(w) - K[0, 2]) / K[0, 0], (np.arange(h) - K[1, 2]) / K[1, 1]
+
+
+def _points(frame: DepthFrame, rows: np.ndarray, cols: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Box-frame points of the given pixels."""
+    z = frame.depth[rows, cols]
+    cam = np.column_stack([a[cols] * z, b[rows] * z, z])
+    return cam @ frame.T_box_camera[:3, :3].T + frame.T_box_camera[:3, 3]
+
+
+def _beside_box(points: np.ndarray, box: Box, margin_m: float) -> np.ndarray:
+    """Points whose xy lies outside the box footprint enlarged by ``margin_m``."""
+    return (np.abs(points[:, 0]) > box.length_m / 2 + margin_m) | (np.abs(points[:, 1]) > box.width_m / 2 + margin_m)
+
+
+def fit_table_plane(frame: DepthFrame, valid: np.ndarray, box: Box, config: PerceptionConfig) -> np.ndarray | None:
+    """(a, b, c, d): the table as seen, fitted by RANSAC to subsampled points near z = 0 beside
+    the box; None when too few points or the plane found is too tilted to be the table."""
+    stride = max(1, int(np.sqrt(valid.size / config.plane_samples)))
+    rows, cols = np.nonzero(valid[::stride, ::stride])
+    rows, cols = rows * stride, cols * stride
+    a, b = _camera_rays(frame)
+    points = _points(frame, rows, cols, a, b)
+    near = (np.abs(points[:, 2]) < config.plane_window_m) & _beside_box(points, box, config.wall_thickness_m + 0.02)
+    if np.count_nonzero(near) < 50:
+        return None
+    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points[near]))
+    o3d.utility.random.seed(0)
+    model, inliers = cloud.segment_plane(config.plane_threshold_m, 3, 40)
+    plane = np.asarray(model, dtype=float)
+    plane /= np.linalg.norm(plane[:3]) * np.sign(plane[2] or 1.0)
+    tilt = np.degrees(np.arccos(np.clip(plane[2], -1, 1)))
+    if tilt > config.plane_max_tilt_deg or len(inliers) < 0.3 * np.count_nonzero(near):
+        return None
+    return plane
+
+
+def extract(frame: DepthFrame, box: Box, config: PerceptionConfig) -> RawCloud:
+    """The candidate object points of a frame (possibly none)."""
+    depth = frame.depth
+    valid = np.isfinite(depth) & (depth > 0)
+    valid_fraction = float(np.count_nonzero(valid)) / valid.size
+    empty = np.empty((0, 3))
+    if valid_fraction < config.min_valid_fraction:
+        return RawCloud(empty, np.empty(0), empty, valid_fraction, None)
+    a, b = _camera_rays(frame)
+    plane = fit_table_plane(frame, valid, box, config) if config.fit_table_plane else None
+    normal, offset = (plane[:3], plane[3]) if plane is not None else (np.array([0.0, 0.0, 1.0]), 0.0)
+    # height = n·(R q + t) + offset with q = depth·(a_u, b_v, 1): linear in depth, separable in u, v.
+    m = frame.T_box_camera[:3, :3].T @ normal
+    slope = m[0] * a[None, :] + m[1] * b[:, None] + m[2]
+    with np.errstate(invalid="ignore"):
+        height = depth * slope + (normal @ frame.T_box_camera[:3, 3] + offset)
+        keep = valid & (height > config.table_clearance_m) & (height < box.height_m + config.max_height_above_box_m)
+    rows, cols = np.nonzero(keep)
+    if config.flying_pixel_jump_m > 0:
+        solid = ~_flying(depth, rows, cols, config.flying_pixel_jump_m)
+        rows, cols = rows[solid], cols[solid]
+    points = _points(frame, rows, cols, a, b)
+    points[:, 2] = height[rows, cols]
+    off_walls = ~_on_walls(points, box, config)
+    points, rows, cols = points[off_walls], rows[off_walls], cols[off_walls]
+    h, w = frame.shape
+    border = (rows < config.border_px) | (rows >= h - config.border_px) | (cols < config.border_px) | (cols >= w - config.border_px)
+    inside_view = np.ones(len(points), dtype=bool)
+    if config.workspace_half_m is not None:
+        hx, hy = config.workspace_half_m
+        inside_view = (np.abs(points[:, 0]) <= hx) & (np.abs(points[:, 1]) <= hy)
+    footprint = depth[rows, cols] / frame.K[0, 0]
+    edge = points[border | ~inside_view]
+    keep_points = inside_view & ~border
+    return RawCloud(points[keep_points], footprint[keep_points], edge, valid_fraction, plane)
+
+
+def _flying(depth: np.ndarray, rows: np.ndarray, cols: np.ndarray, jump_m: float) -> np.ndarray:
+    """Flying pixels: a depth farther than ``jump_m`` from each of its four neighbours' (the
+    mixed returns at an object's edge, which sit between the object and the table)."""
+    h, w = depth.shape
+    d = depth[rows, cols]
+    isolated = np.ones(len(rows), dtype=bool)
+    for dr, dc in ((0, 1), (0, -1), (1, 0), (-1, 0)):
+        neighbour = depth[np.clip(rows + dr, 0, h - 1), np.clip(cols + dc, 0, w - 1)]
+        isolated &= ~(np.abs(neighbour - d) <= jump_m)
+    return isolated
+
+
+def _on_walls(points: np.ndarray, box: Box, config: PerceptionConfig) -> np.ndarray:
+    """Points on the box walls or their rim: within the walls' slabs (± margin), below the rim."""
+    t, margin = config.wall_thickness_m, config.wall_margin_m
+    lx, ly = box.length_m / 2, box.width_m / 2
+    x, y = np.abs(points[:, 0]), np.abs(points[:, 1])
+    end_walls = (x > lx - margin) & (x < lx + t + margin) & (y < ly + t + margin)
+    side_walls = (y > ly - margin) & (y < ly + t + margin) & (x < lx + t + margin)
+    return (end_walls | side_walls) & (points[:, 2] < box.height_m + config.rim_clearance_m)

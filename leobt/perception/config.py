@@ -1,0 +1,59 @@
+"""The parameters of the perception pipeline, in one plain dataclass (SI units)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from leobt.errors import SpecError, did_you_mean
+
+METHODS = ("auto", "polar", "graph")
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    """Every threshold of ``perceive``; the defaults suit a top-view camera about a metre up.
+
+    Heights are above the table (the box bottom, z = 0 of the box frame).
+    """
+
+    method: str = "auto"  # "auto" picks the skeleton method that fits; "polar" or "graph" forces one
+    min_valid_fraction: float = 0.05  # below this share of pixels with a return: "no valid depth"
+    # Table: a plane fitted to the points near z = 0 beside the box corrects a slightly wrong pose.
+    fit_table_plane: bool = True
+    plane_window_m: float = 0.015  # candidates for the fit lie this close to z = 0
+    plane_threshold_m: float = 0.003  # RANSAC inlier distance
+    plane_samples: int = 2000  # candidates are subsampled to about this many pixels
+    plane_max_tilt_deg: float = 8.0  # a fitted plane tilted more than this is not the table
+    flying_pixel_jump_m: float = 0.008  # a pixel this far in depth from all 4 neighbours is dropped (0: keep)
+    table_clearance_m: float = 0.006  # points lower than this are the table or the box floor
+    # The ceiling: arms and grippers are above the object; what is higher than h_B + this is cut.
+    max_height_above_box_m: float = 0.06
+    # Box walls: removed from the known box pose, wall thickness plus a margin.
+    wall_thickness_m: float = 0.005
+    wall_margin_m: float = 0.006
+    rim_clearance_m: float = 0.008  # over a wall, points lower than h_B + this are the rim
+    workspace_half_m: tuple[float, float] | None = None  # |x|, |y| limits of the view (None: all)
+    border_px: int = 2  # object points this close to the image edge mean "cut by the border"
+    # The paper's first step: a weighted (Gaussian) filter over neighbours, and voxel downsampling.
+    voxel_m: float = 0.004
+    smooth_radius_m: float = 0.008
+    smooth_sigma_m: float = 0.004
+    # Objects: connected pieces of the downsampled cloud, joined across gaps (occlusions).
+    cluster_radius_m: float = 0.011
+    min_cluster_points: int = 25
+    max_gap_m: float = 0.12
+    # Skeletons.
+    polar_step_deg: float = 2.0  # the paper's fixed angular interval between rays
+    polar_max_crossing_ratio: float = 3.0  # a ray crossing more than this many widths: not polar
+    polar_min_crossing_deg: float = 50.0  # rays must cross the skeleton at least this steeply
+    polar_max_radial_gap_m: float = 0.02  # a gap this wide along one ray: the ray meets it twice
+    graph_step_m: float = 0.012  # arc length between skeleton points of the graph method
+    min_sections: int = 4  # fewer skeleton sections than this is no skeleton
+    sampling_correction: bool = True  # add half a pixel footprint to widths and ends (see docs)
+
+    def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise SpecError(
+                f"perception method {self.method!r} is not one of {', '.join(METHODS)}"
+                f"{did_you_mean(self.method, METHODS)}"
+            )

@@ -1,0 +1,117 @@
+"""The ordered skeleton P^O from a cloud cut into sections, and the paper's l_O and d_O.
+
+Both skeleton methods (polar rays, geodesic graph) cut the object into ordered sections; here
+each section gives one skeleton point p^O_i (the mean of its points, as the paper has it), an
+inner and an outer boundary point p^in_i, p^out_i (the extremes across the object), and a width.
+
+- l_O = Σ‖p^O_i − p^O_{i−1}‖ (paper eq. geometry), over the skeleton with its two end points:
+  the section means stop half a section short of each end, so the skeleton is extended along
+  its end tangents to the farthest point of the end sections.
+- d_O = (1/N) Σ‖p^out_i − p^in_i‖, with two documented departures from the letter of the
+  paper: the distance is measured across the skeleton (its component normal to the local
+  tangent, so a ray that meets the object obliquely does not widen it), and, with
+  ``sampling_correction``, half a pixel footprint h/2 is added: the extreme samples of a
+  surface sampled every h lie on average h/2 inside its edge on the side turned away from the
+  camera (on the side facing it the steep surface is densely sampled).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from leobt.geometry.correspondence import cumulative_length
+
+
+@dataclass(frozen=True)
+class Skeleton:
+    """Ordered sections: ``points`` (N, 3) includes the two end points; z is the top surface."""
+
+    points: np.ndarray
+    inner: np.ndarray
+    outer: np.ndarray
+    widths: np.ndarray
+    method: str
+
+    @property
+    def length_m(self) -> float:
+        return float(cumulative_length(self.points)[-1])
+
+    @property
+    def width_m(self) -> float:
+        """d_O: the mean section width, the two end sections left out when there are others."""
+        inner = self.widths[1:-1] if len(self.widths) > 2 else self.widths
+        return float(np.mean(inner))
+
+    def reversed(self) -> Skeleton:
+        return replace(self, points=self.points[::-1], inner=self.inner[::-1], outer=self.outer[::-1], widths=self.widths[::-1])
+
+
+def _group_means(values: np.ndarray, groups: np.ndarray, count: int) -> np.ndarray:
+    counts = np.bincount(groups, minlength=count)
+    return np.column_stack([np.bincount(groups, values[:, k], minlength=count) for k in range(values.shape[1])]) / counts[:, None]
+
+
+def _group_extremes(values: np.ndarray, groups: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of the smallest and largest value in each group (groups 0 … count−1, none empty)."""
+    order = np.lexsort((values, groups))
+    ends = np.cumsum(np.bincount(groups, minlength=count))
+    return order[ends - np.bincount(groups, minlength=count)], order[ends - 1]
+
+
+def from_sections(
+    down: np.ndarray,
+    down_section: np.ndarray,
+    raw: np.ndarray,
+    raw_section: np.ndarray,
+    footprint_m: np.ndarray,
+    radial: bool,
+    method: str,
+    sampling_correction: bool = True,
+) -> Skeleton | None:
+    """The skeleton of sections numbered in order (−1: not in any); None if fewer than two.
+
+    ``radial`` takes the boundaries as the nearest and farthest points from the box centre
+    along each ray (the polar method); otherwise as the extremes across the local tangent.
+    """
+    occupied = np.intersect1d(np.unique(down_section[down_section >= 0]), np.unique(raw_section[raw_section >= 0]))
+    if len(occupied) < 2:
+        return None
+    relabel = np.full(max(down_section.max(), raw_section.max()) + 1, -1)
+    relabel[occupied] = np.arange(len(occupied))
+    n = len(occupied)
+    d_keep = down_section >= 0
+    d_sec = relabel[down_section[d_keep]]
+    d_pts = down[d_keep][d_sec >= 0]
+    d_sec = d_sec[d_sec >= 0]
+    r_keep = raw_section >= 0
+    r_sec = relabel[raw_section[r_keep]]
+    r_ok = r_sec >= 0
+    r_pts, r_fp, r_sec = raw[r_keep][r_ok], footprint_m[r_keep][r_ok], r_sec[r_ok]
+
+    centres = _group_means(d_pts, d_sec, n)
+    top = np.full(n, -np.inf)
+    np.maximum.at(top, d_sec, d_pts[:, 2])
+    centres[:, 2] = top
+    tangent = np.gradient(centres[:, :2], axis=0)
+    tangent /= np.maximum(np.linalg.norm(tangent, axis=1, keepdims=True), 1e-12)
+    normal = np.column_stack([-tangent[:, 1], tangent[:, 0]])
+
+    if radial:
+        across = np.linalg.norm(r_pts[:, :2], axis=1)
+    else:
+        across = np.sum((r_pts[:, :2] - centres[r_sec, :2]) * normal[r_sec], axis=1)
+    lo, hi = _group_extremes(across, r_sec, n)
+    inner, outer = r_pts[lo], r_pts[hi]
+    widths = np.abs(np.sum((outer[:, :2] - inner[:, :2]) * normal, axis=1))
+    if sampling_correction:
+        widths += (r_fp[lo] + r_fp[hi]) / 4
+
+    along = np.sum((r_pts[:, :2] - centres[r_sec, :2]) * tangent[r_sec], axis=1)
+    start = centres[0].copy()
+    start[:2] -= tangent[0] * (max(0.0, -along[r_sec == 0].min()) + (r_fp.mean() / 2 if sampling_correction else 0))
+    end = centres[-1].copy()
+    end[:2] += tangent[-1] * (max(0.0, along[r_sec == n - 1].max()) + (r_fp.mean() / 2 if sampling_correction else 0))
+    points = np.vstack([start, centres, end])
+    return Skeleton(points=points, inner=inner, outer=outer, widths=widths, method=method)
