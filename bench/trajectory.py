@@ -51,10 +51,11 @@ def draped_skeleton(box, leo, inside_fraction: float = 0.4, points: int = 120) -
 
 
 def tangent_yaw(curve: np.ndarray) -> np.ndarray:
-    """θ along a curve: the tangent's direction, folded into (−π/2, π/2] (parallel gripper)."""
+    """θ along a curve: the tangent's direction; a parallel gripper grips alike at θ and θ + π,
+    so θ is unwrapped with period π (no half-turns between neighbours)."""
     tangent = np.gradient(curve[:, :2], axis=0)
     theta = np.arctan2(tangent[:, 1], tangent[:, 0])
-    return (theta + math.pi / 2) % math.pi - math.pi / 2
+    return np.unwrap((theta + math.pi / 2) % math.pi - math.pi / 2, period=math.pi)
 
 
 def measure(path: np.ndarray, limits: MotionLimits) -> tuple[float, float, float, float]:

@@ -4,6 +4,8 @@ The waypoints are first given a speed profile ṡ_i along the path, the smallest
 
 - the per-axis velocity limits along the path tangent (the bisector of the incoming and
   outgoing directions), and θ's limit for the rate dθ/ds the path asks for;
+- the curvature κ of the circle through w_{i−1}, w_i, w_{i+1}: the centripetal
+  acceleration v²·κ and its rate v³·κ² stay within the acceleration and jerk limits;
 - a corner speed: turning by φ leaves a lateral speed v·sin(φ/2) to cancel within the
   deviation bound δ; a jerk-limited cancel of lateral speed u travels about u^1.5/√j, hence
   u ≤ (δ²·j)^(1/3). This is a first guess: the chaining verifies the bound by sampling and
@@ -54,6 +56,7 @@ class PassThrough:
     def __init__(self, waypoints: np.ndarray, limits: MotionLimits, max_deviation_m: float) -> None:
         count = len(waypoints)
         self.limits = limits
+        self.waypoints = waypoints
         v_max, a_max, j_max = limits.max_velocity, limits.max_acceleration, limits.max_jerk
         steps = np.diff(waypoints[:, :3], axis=0)
         self.lengths = np.linalg.norm(steps, axis=1)
@@ -83,13 +86,19 @@ class PassThrough:
                 self.reach[i] = float(np.min(np.where(along > 1e-12, a_max / along, np.inf)))
                 self.jerk_reach[i] = float(np.min(np.where(along > 1e-12, j_max / along, np.inf)))
             v_corner = lateral / math.sin(turn / 2) if turn > 1e-9 else math.inf
-            self.base_speed[i] = AXIS_SPEED_FRACTION * min(v_axis, v_corner)
             self.tangent[i] = t
             chord = np.linalg.norm(waypoints[i + 1, :3] - waypoints[i - 1, :3])
             bend = d_out - d_in
             bend_norm = np.linalg.norm(bend)
+            v_curve = math.inf
             if bend_norm > 1e-12 and chord > 1e-12:
-                self.normal_accel[i] = (2 * math.sin(turn) / chord) * bend / bend_norm
+                curvature = 2 * math.sin(turn) / chord
+                self.normal_accel[i] = curvature * bend / bend_norm
+                v_curve = min(
+                    math.sqrt(CHANGE_MARGIN * a_max[:3].min() / curvature),
+                    (CHANGE_MARGIN * j_max[:3].min() / curvature**2) ** (1.0 / 3.0),
+                )
+            self.base_speed[i] = AXIS_SPEED_FRACTION * min(v_axis, v_corner, v_curve)
 
     def speeds(self, cap: np.ndarray) -> np.ndarray:
         """The speed profile ṡ at each waypoint under per-waypoint caps, at rest at the ends,
@@ -105,17 +114,37 @@ class PassThrough:
         return speed
 
     def states(self, speed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Velocities and accelerations (N, 4) for a speed profile; zero where it is at rest."""
+        """Velocities and accelerations (N, 4) for a speed profile; zero where it is at rest.
+
+        The profile gives each segment a duration Δt_k = 2·L_k/(ṡ_k + ṡ_{k+1}); each moving
+        waypoint then takes the velocity and acceleration of the smooth interpolant through its
+        neighbours at those times (central first and second differences, all four axes). Such
+        states are consistent per axis, which ruckig needs: with jerk-limited short segments,
+        each axis can only join states within a narrow window of durations.
+        """
         count = len(speed)
         velocity = np.zeros((count, 4))
         acceleration = np.zeros((count, 4))
+        durations = self.durations(speed)
         for i in range(1, count - 1):
             if speed[i] <= 0:
                 continue
-            velocity[i] = [*(speed[i] * self.tangent[i]), speed[i] * self.theta_slope[i]]
-            accel = np.array([*(speed[i] ** 2 * self.normal_accel[i]), 0.0])
+            before, after = durations[i - 1], durations[i]
+            slope_in = (self.waypoints[i] - self.waypoints[i - 1]) / before
+            slope_out = (self.waypoints[i + 1] - self.waypoints[i]) / after
+            v = (self.waypoints[i + 1] - self.waypoints[i - 1]) / (before + after)
+            over = float(np.max(np.abs(v) / (SPEED_MARGIN * self.limits.max_velocity)))
+            scale = 1.0 / over if over > 1.0 else 1.0
+            velocity[i] = v * scale
+            accel = 2 * (slope_out - slope_in) / (before + after) * scale**2
             acceleration[i] = admissible_acceleration(velocity[i], accel, self.limits)
         return velocity, acceleration
+
+    def durations(self, speed: np.ndarray) -> np.ndarray:
+        """Each segment's duration at the profile's speeds (length over mean speed)."""
+        mean = 0.5 * (speed[:-1] + speed[1:])
+        with np.errstate(divide="ignore"):
+            return np.where(mean > 0, self.lengths / np.where(mean > 0, mean, 1.0), np.inf)
 
 
 def change_distance(v_from: float, v_to: float, a_max: float, j_max: float) -> float:

@@ -103,6 +103,7 @@ def _chain(
     cap = np.zeros(count + 1) if stop_at_waypoints else np.full(count + 1, np.inf)
     speed = geometry.speeds(cap)
     velocity, acceleration = geometry.states(speed)
+    durations = geometry.durations(speed)
     at_rest = np.zeros(4)
     rest_duration = [
         float(solver.between((path[k], at_rest, at_rest), (path[k + 1], at_rest, at_rest)).duration)
@@ -118,7 +119,7 @@ def _chain(
             segments[k] = solver.between(
                 (path[k], velocity[k], acceleration[k]),
                 (path[k + 1], velocity[k + 1], acceleration[k + 1]),
-                _profile_duration(path, velocity, k),
+                durations[k] if speed[k] > 0 and speed[k + 1] > 0 else None,
             )
             deviation[k] = _segment_deviation(segments[k], path, k)
             if deviation[k] > tolerance or segments[k].duration > rest_duration[k] + 1e-9:
@@ -134,24 +135,12 @@ def _chain(
             for i in (k, k + 1):
                 cap[i] = 0.0 if speed[i] * 0.5 < _MIN_PASS_SPEED else speed[i] * 0.5
         speed = geometry.speeds(cap)
+        durations = geometry.durations(speed)
         new_velocity, new_acceleration = geometry.states(speed)
         changed = np.flatnonzero((new_velocity != velocity).any(axis=1) | (new_acceleration != acceleration).any(axis=1))
         dirty = {j for i in changed for j in (i - 1, i) if 0 <= j < count}
         velocity, acceleration = new_velocity, new_acceleration
     raise MotionError(f"the chaining could not keep the path within {bound * 1e3:.2f} mm after {_MAX_ROUNDS} rounds")
-
-
-def _profile_duration(path: np.ndarray, velocity: np.ndarray, k: int) -> float | None:
-    """The time segment k takes at the pass-through speeds of its ends (length over mean
-    speed), or None when an end is at rest (then ruckig's time-optimal duration is right).
-
-    Without it, ruckig makes the fastest axis bang-bang inside the segment and the others
-    follow its timing: the tool then leaves the path between consistent pass-through states.
-    """
-    start, end = np.linalg.norm(velocity[k, :3]), np.linalg.norm(velocity[k + 1, :3])
-    if start <= 0 or end <= 0:
-        return None
-    return 2 * float(np.linalg.norm(path[k + 1, :3] - path[k, :3])) / (start + end)
 
 
 def _segment_deviation(segment: ruckig.Trajectory, path: np.ndarray, k: int) -> float:
