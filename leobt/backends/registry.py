@@ -18,12 +18,14 @@ from leobt.scenario import Scenario
 
 BUILTIN_BACKENDS: dict[str, str] = {
     "pybullet": "leobt.backends.pybullet.backend:PyBulletBackend",
+    "mujoco": "leobt.backends.mujoco.backend:MuJoCoBackend",
     "ur_rtde": "leobt.backends.ur_rtde.backend:URRTDEBackend",
 }
 
 # Capabilities declared without starting an engine, so trees are checked before anything runs.
 BUILTIN_CAPABILITIES: dict[str, frozenset[Capability]] = {
     "pybullet": frozenset(Capability),
+    "mujoco": frozenset(Capability),
     "ur_rtde": frozenset({Capability.MOTION, Capability.GRIPPER, Capability.CAMERA}),
 }
 

@@ -1,0 +1,199 @@
+"""The cell as MJCF, generated from the engine-neutral Scenario (nothing hand-written per cell).
+
+What the model holds, all in the box frame (table top z = 0):
+
+- the table as a thick slab and the box's four walls, from the shared wall slabs;
+- the rod as an explicit chain: a free first segment, then one body per segment on a ball joint
+  with stiffness k = E·I/ℓ and damping τ·k (MuJoCo 4 removed the composite cable). The chain is
+  written straight, so the springs' rest shape is straight; the backend then sets the joints to
+  the scenario's start shape. Inner segments are capsules (boxes for a square section), the two
+  end segments flat-ended cylinders, so the rod is not a radius longer at each end. Every body
+  has an explicit ``<inertial>`` (ρ·A·ℓ), as capsule caps would otherwise add mass. Segments
+  closer than their width along the chain do not collide with each other;
+- with ``arm_model: ur3``, the UR3 links as mocap capsules (leobt.backends.mujoco.ur3);
+- each gripper as a mocap body (the tool frame: x along the jaws, jaws across y, TCP at the
+  origin) with a palm and two finger geoms, and an inactive weld to every segment, switched on
+  for the segments the jaws close on;
+- the top-view camera with the scenario's intrinsics (OpenCV frame rotated to MuJoCo's, which
+  looks along −z with y up) and an offscreen buffer of the image's size.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+from leobt.arms import Arm
+from leobt.backends.mujoco import ur3
+from leobt.backends.mujoco.gripper import GripperGeometry
+from leobt.backends.mujoco.options import MuJoCoOptions
+from leobt.backends.sim.guards import box_walls
+from leobt.backends.sim.rod import GRAVITY_M_S2, RodDiscretization
+from leobt.catalog import Shape
+from leobt.scenario import CameraSpec, Scenario
+
+CAMERA_NAME = "top"
+PIXEL_PITCH = 1e-5
+"""An arbitrary sensor pixel size (m) for MuJoCo's physical camera intrinsics; only ratios matter."""
+
+OBSTACLE_TYPE, OBSTACLE_AFFINITY = 1, 2
+ROD_TYPE, ROD_AFFINITY = 2, 3
+"""Contact bits: the rod touches obstacles and itself; obstacles never touch each other."""
+
+
+OBSTACLE_GEOMS = ("table", "-x_wall", "+x_wall", "-y_wall", "+y_wall")
+"""The static geoms, the walls in the order of leobt.backends.sim.guards.box_walls."""
+
+
+def rod_body(k: int) -> str:
+    return f"rod_{k}"
+
+
+def gripper_body(arm: Arm) -> str:
+    return f"{arm.value}_gripper"
+
+
+def finger_geom(arm: Arm, side: int) -> str:
+    return f"{arm.value}_finger_{'neg' if side < 0 else 'pos'}"
+
+
+def grasp_weld(arm: Arm, k: int) -> str:
+    return f"{arm.value}_grasp_{k}"
+
+
+def _f(*values: float) -> str:
+    return " ".join(f"{v:.9g}" for v in values)
+
+
+def _sub(parent: ET.Element, tag: str, **attributes: str) -> ET.Element:
+    return ET.SubElement(parent, tag, {k.rstrip("_"): v for k, v in attributes.items()})
+
+
+def camera_attributes(camera: CameraSpec) -> dict[str, str]:
+    """MJCF camera position, axes and intrinsics equivalent to the scenario's K and T_box_camera."""
+    T = camera.T_box_camera
+    rotation = T[:3, :3] @ np.diag([1.0, -1.0, -1.0])
+    K = camera.K
+    width, height = camera.width, camera.height
+    # MuJoCo's image centre is OpenCV's ((w − 1)/2, (h − 1)/2). Its principal offset is measured
+    # from there and moves the image content the other way (checked by rendering known points).
+    return {
+        "name": CAMERA_NAME,
+        "pos": _f(*T[:3, 3]),
+        "xyaxes": _f(*rotation[:, 0], *rotation[:, 1]),
+        "resolution": f"{width} {height}",
+        "sensorsize": _f(width * PIXEL_PITCH, height * PIXEL_PITCH),
+        "focal": _f(K[0, 0] * PIXEL_PITCH, K[1, 1] * PIXEL_PITCH),
+        "principal": _f(((width - 1) / 2 - K[0, 2]) * PIXEL_PITCH, ((height - 1) / 2 - K[1, 2]) * PIXEL_PITCH),
+    }
+
+
+def _rod_geom(body: ET.Element, rod: RodDiscretization, k: int, contact: dict[str, str]) -> None:
+    length, radius = rod.segment_length_m, rod.radius_m
+    common = {"name": f"rod_geom_{k}", "contype": str(ROD_TYPE), "conaffinity": str(ROD_AFFINITY),
+              "rgba": "0.9 0.55 0.2 1", **contact}
+    if rod.leo.section.shape is Shape.SQUARE:
+        _sub(body, "geom", type_="box", size=_f(length / 2, radius, radius), pos=_f(length / 2, 0, 0), **common)
+    elif k in (0, rod.segments - 1):
+        _sub(body, "geom", type_="cylinder", fromto=_f(0, 0, 0, length, 0, 0), size=_f(radius), **common)
+    else:
+        _sub(body, "geom", type_="capsule", fromto=_f(0, 0, 0, length, 0, 0), size=_f(radius), **common)
+
+
+def self_contact_reach(rod: RodDiscretization) -> int:
+    """Segments this many apart or fewer along the chain never collide: their caps overlap."""
+    return 1 + math.ceil(2 * rod.radius_m / rod.segment_length_m)
+
+
+def _rod_chain(worldbody: ET.Element, rod: RodDiscretization, options: MuJoCoOptions, contact: dict[str, str]) -> None:
+    inertia = rod.physical_inertia()
+    stiffness = rod.joint_stiffnesses()
+    parent = worldbody
+    for k in range(rod.segments):
+        body = _sub(parent, "body", name=rod_body(k), pos=_f(rod.segment_length_m if k else 0.0, 0, 0))
+        if k == 0:
+            _sub(body, "freejoint", name="rod_free")
+        else:
+            spring = stiffness[k - 1]
+            _sub(body, "joint", name=f"rod_joint_{k}", type_="ball", stiffness=_f(spring),
+                 damping=_f(options.damping_time_s * spring))
+        _sub(body, "inertial", pos=_f(rod.segment_length_m / 2, 0, 0), mass=_f(rod.segment_mass_kg),
+             diaginertia=_f(*inertia.diagonal))
+        _rod_geom(body, rod, k, contact)
+        parent = body
+
+
+def _gripper(
+    worldbody: ET.Element, arm: Arm, geometry: GripperGeometry, contact: dict[str, str], coupling_m: float
+) -> None:
+    body = _sub(worldbody, "body", name=gripper_body(arm), mocap="true")
+    half_height = (geometry.reach_above_m + geometry.reach_below_m) / 2
+    centre_z = (geometry.reach_above_m - geometry.reach_below_m) / 2
+    colour = "0.2 0.3 0.8 1" if arm is Arm.LEFT else "0.8 0.2 0.2 1"
+    for side in (-1, 1):
+        y = side * (geometry.opening_m + geometry.finger_thickness_m) / 2
+        _sub(body, "geom", name=finger_geom(arm, side), type_="box",
+             size=_f(geometry.finger_length_m / 2, geometry.finger_thickness_m / 2, half_height),
+             pos=_f(0, y, centre_z), contype=str(OBSTACLE_TYPE), conaffinity=str(OBSTACLE_AFFINITY),
+             rgba=colour, **contact)
+    palm_half_width = geometry.opening_m / 2 + geometry.finger_thickness_m
+    _sub(body, "geom", name=f"{arm.value}_palm", type_="box",
+         size=_f(geometry.finger_length_m / 2 + 0.005, palm_half_width, geometry.palm_height_m / 2),
+         pos=_f(0, 0, geometry.reach_above_m + geometry.palm_height_m / 2),
+         contype=str(OBSTACLE_TYPE), conaffinity=str(OBSTACLE_AFFINITY), rgba=colour, **contact)
+    if coupling_m > 0:
+        top = geometry.reach_above_m + geometry.palm_height_m
+        _sub(body, "geom", name=f"{arm.value}_coupling", type_="cylinder", fromto=_f(0, 0, top, 0, 0, top + coupling_m),
+             size=_f(0.035), contype=str(OBSTACLE_TYPE), conaffinity=str(OBSTACLE_AFFINITY), rgba="0.2 0.2 0.2 1",
+             **contact)
+
+
+def scene_xml(scenario: Scenario, options: MuJoCoOptions, rod: RodDiscretization, gripper: GripperGeometry) -> str:
+    """The MJCF text of the whole cell."""
+    root = ET.Element("mujoco", model=f"leobt {scenario.leo.name} in {scenario.box.name}")
+    _sub(root, "compiler", angle="radian", autolimits="true")
+    option = _sub(root, "option", timestep=_f(options.dt), integrator=options.integrator,
+                  gravity=_f(0, 0, -GRAVITY_M_S2), iterations=str(options.solver_iterations))
+    _sub(option, "flag", warmstart="enable")
+    _sub(root, "statistic", extent="1", center="0 0 0.5")
+    visual = _sub(root, "visual")
+    _sub(visual, "global", offwidth=str(scenario.camera.width), offheight=str(scenario.camera.height))
+    _sub(visual, "map", znear="0.02", zfar="5")
+    _sub(visual, "quality", shadowsize="0")
+    contact = {
+        "solref": _f(*options.contact_solref),
+        "solimp": _f(*options.contact_solimp),
+        "friction": _f(options.friction, 0.005, 0.0001),
+        "condim": "3",
+    }
+    obstacle = {"contype": str(OBSTACLE_TYPE), "conaffinity": str(OBSTACLE_AFFINITY), **contact}
+    world = _sub(root, "worldbody")
+    _sub(world, "light", name="sun", pos="0 0 3", dir="0 0 -1", directional="true", diffuse="0.8 0.8 0.8")
+    table = scenario.table
+    _sub(world, "geom", name="table", type_="box",
+         size=_f(table.size_xy_m[0] / 2, table.size_xy_m[1] / 2, table.thickness_m / 2),
+         pos=_f(*table.center_xy_m, -table.thickness_m / 2), euler=_f(0, 0, table.yaw_rad),
+         rgba="0.75 0.75 0.7 1", **obstacle)
+    for name, wall in zip(OBSTACLE_GEOMS[1:], box_walls(scenario.box, scenario.wall_thickness_m)):
+        _sub(world, "geom", name=name, type_="box", size=_f(*((wall.upper - wall.lower) / 2)),
+             pos=_f(*((wall.upper + wall.lower) / 2)), rgba="0.6 0.45 0.3 1", **obstacle)
+    _sub(world, "camera", **camera_attributes(scenario.camera))
+    _rod_chain(world, rod, options, contact)
+    for arm in Arm:
+        _gripper(world, arm, gripper, contact, coupling_m=ur3.COUPLING_M if scenario.arm_model == "ur3" else 0.0)
+    if scenario.arm_model == "ur3":
+        ur3.add_arm_bodies(world, scenario, gripper, obstacle)
+    exclusions = _sub(root, "contact")
+    reach = self_contact_reach(rod)
+    for i in range(rod.segments):
+        for j in range(i + 2, min(rod.segments, i + reach + 1)):
+            _sub(exclusions, "exclude", body1=rod_body(i), body2=rod_body(j))
+    equality = _sub(root, "equality")
+    for arm in Arm:
+        for k in range(rod.segments):
+            _sub(equality, "weld", name=grasp_weld(arm, k), body1=gripper_body(arm), body2=rod_body(k),
+                 active="false", solref=_f(*options.weld_solref))
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode")

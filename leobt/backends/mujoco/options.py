@@ -1,0 +1,90 @@
+"""The MuJoCo backend's engine options, read from a scenario's ``mujoco:`` section.
+
+Defaults are the measured working point (docs/mujoco.md): the ``discrete`` integrator treats
+the rod's joint springs implicitly, so the light foam chain needs neither tiny steps nor
+inertia scaling; contacts and grasp welds use the stiff soft-constraint settings that held a
+rod in the gripper within ~1.6 mm.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from typing import Any
+
+from leobt.errors import LeobtError, did_you_mean
+
+
+class MuJoCoOptionError(LeobtError):
+    """A ``mujoco:`` scenario option with an unknown name or a bad value."""
+
+
+@dataclass(frozen=True)
+class MuJoCoOptions:
+    """Engine settings (SI units); the names shared with PyBulletOptions mean the same.
+
+    ``damping_time_s`` τ gives each rod joint a damping τ·k; ``gripper_stroke_s`` is how long
+    the fingers take from fully open to closed.
+    """
+
+    dt: float = 1.0 / 300
+    control_hz: float = 30.0
+    integrator: str = "discrete"
+    segments: int = 20
+    damping_time_s: float = 0.05
+    contact_solref: tuple[float, float] = (0.004, 1.0)
+    contact_solimp: tuple[float, float, float] = (0.99, 0.999, 0.001)
+    friction: float = 0.8
+    weld_solref: tuple[float, float] = (0.001, 1.0)
+    gripper_stroke_s: float = 0.4
+    solver_iterations: int = 50
+    rgb: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("dt", "control_hz", "damping_time_s", "friction", "gripper_stroke_s"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise MuJoCoOptionError(f"mujoco option {name!r} must be positive, got {value!r}")
+        if self.integrator not in INTEGRATORS:
+            raise MuJoCoOptionError(
+                f"mujoco option 'integrator' is {self.integrator!r}; accepted: {', '.join(INTEGRATORS)}"
+            )
+        if self.segments < 2 or self.solver_iterations < 1:
+            raise MuJoCoOptionError("mujoco options 'segments' must be >= 2 and 'solver_iterations' >= 1")
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control period (at least one)."""
+        return max(1, round(1.0 / (self.control_hz * self.dt)))
+
+    @property
+    def control_period_s(self) -> float:
+        return self.substeps * self.dt
+
+
+INTEGRATORS = ("discrete", "implicitfast", "implicit", "Euler", "RK4")
+
+
+def options_from_mapping(data: dict[str, Any] | None, **overrides: Any) -> MuJoCoOptions:
+    """Options from a scenario's ``mujoco:`` mapping, then keyword overrides (CLI, tests)."""
+    merged = {**(data or {}), **overrides}
+    known = {f.name: f for f in fields(MuJoCoOptions)}
+    values: dict[str, Any] = {}
+    for key, value in merged.items():
+        if key not in known:
+            raise MuJoCoOptionError(f"unknown mujoco option {key!r}{did_you_mean(str(key), known)}")
+        default = getattr(MuJoCoOptions, key)
+        try:
+            if isinstance(default, tuple):
+                values[key] = tuple(float(v) for v in value)
+                if len(values[key]) != len(default):
+                    raise ValueError
+            elif isinstance(default, bool):
+                if not isinstance(value, bool):
+                    raise ValueError
+                values[key] = value
+            else:
+                values[key] = type(default)(value)
+        except (TypeError, ValueError):
+            raise MuJoCoOptionError(f"mujoco option {key!r} must be like {default!r}, got {value!r}") from None
+    return MuJoCoOptions(**values)
