@@ -17,6 +17,9 @@ from leobt.errors import LeobtError
 
 COMMANDS: dict[str, str] = {
     "template": "leobt.cli.template",
+    "validate": "leobt.cli.validate",
+    "nodes": "leobt.cli.nodes",
+    "render": "leobt.cli.render",
 }
 
 

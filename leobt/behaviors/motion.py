@@ -1,0 +1,151 @@
+"""The end-effector primitives A = {Hover, Approach, Fix, Leave, Reset} (paper, Action Primitives).
+
+Each plans a jerk-limited trajectory from the arm's measured pose (leobt.motion.follow) and
+starts it; the node is RUNNING until the backend reports it complete. The commanded poses u:
+
+- Hover: Δh above a reference, following the object's curve P^O (grasp) or the template P*
+  (place, fix) rather than a straight line at constant height: u = [x*, y*, z* + Δh, θ*];
+- Approach: to z* of a reference (the object's centre line), at the current x, y, θ;
+- Fix: to the object's surface z* + Δf, pressing it: u = [x, y, z* + Δf, θ];
+- Leave: back to the initial height: u = [x, y, z(t0), θ];
+- Reset: back to the initial pose x(t0): up first, across, then down.
+
+A plan that cannot be made (a target outside the workspace, too close to the object) is a
+FAILURE whose feedback is the MotionError's message; nothing moves.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import ClassVar
+
+import numpy as np
+from py_trees.common import Access
+
+from leobt.arms import Arm
+from leobt.behaviors.base import InputError
+from leobt.behaviors.command import ROLE_KEYS, ArmCommand
+from leobt.geometry.pose import Pose4
+from leobt.motion.follow import hover_follow, reset_waypoints, vertical_move
+from leobt.motion.planning import through_waypoints
+from leobt.motion.trajectory import Trajectory
+
+TARGETS = {"grasp": "grasping", "place": "placing", "fix": "fixing"}
+"""A primitive's target name → the ReferencePoints field holding its pose x*."""
+
+
+class EndEffectorMotion(ArmCommand):
+    """A motion primitive: subclasses plan the trajectory from the arm's measured pose."""
+
+    KEYS: ClassVar[Mapping[str, Access]] = {**ROLE_KEYS, "/refs": Access.READ}
+    PRIMITIVE: ClassVar[str] = ""
+
+    def plan(self, arm: Arm, current: Pose4) -> Trajectory:
+        raise NotImplementedError
+
+    def reference(self, target: str) -> Pose4:
+        """x* of a reference point (grasp p^G, place p^L, fix p^F) from the planned /refs."""
+        refs = self.read("/refs")
+        pose = getattr(refs, TARGETS[target], None)
+        if not isinstance(pose, Pose4):
+            raise InputError(f"blackboard key {self.remapped['/refs']} holds no {TARGETS[target]} pose")
+        return pose
+
+    def start(self, arm: Arm) -> str:
+        trajectory = self.plan(arm, self.backend.pose(arm))
+        self.backend.start_motion(arm, trajectory)
+        goal = Pose4.from_array(trajectory.sample(trajectory.duration).position)
+        return f"{arm.value}: {self.PRIMITIVE} to {goal}, {trajectory.duration:.2f} s"
+
+
+class Hover(EndEffectorMotion):
+    """a1 Hover: Δh above p^G along the skeleton P^O, or above p^L / p^F along the template."""
+
+    PRIMITIVE = "hover"
+    KEYS: ClassVar[Mapping[str, Access]] = {
+        **EndEffectorMotion.KEYS,
+        "/perception": Access.READ,
+        "/template": Access.READ,
+    }
+
+    def __init__(
+        self, *, name: str, arm: str, target: str, delta_h_m: float, remap: Mapping[str, str] | None = None
+    ) -> None:
+        super().__init__(name=name, arm=arm, remap=remap)
+        self.target = target
+        self.delta_h_m = delta_h_m
+
+    def curve(self) -> tuple[np.ndarray, int]:
+        """The curve to follow and the index of the reference point on it."""
+        refs = self.read("/refs")
+        if self.target == "grasp":
+            return skeleton_with_point(self.read("/perception").skeleton, refs.grasping.position)
+        return self.read("/template").points, refs.k if self.target == "place" else refs.f
+
+    def plan(self, arm: Arm, current: Pose4) -> Trajectory:
+        curve, index = self.curve()
+        yaw = self.reference(self.target).theta
+        return hover_follow(current.as_array(), curve, index, self.delta_h_m, self.backend.box, yaw, self.backend.motion_limits)
+
+
+class Approach(EndEffectorMotion):
+    """a2 Approach: descend to z* (the height of the object's centre line at the reference)."""
+
+    PRIMITIVE = "approach"
+
+    def __init__(self, *, name: str, arm: str, target: str, remap: Mapping[str, str] | None = None) -> None:
+        super().__init__(name=name, arm=arm, remap=remap)
+        self.target = target
+
+    def plan(self, arm: Arm, current: Pose4) -> Trajectory:
+        return vertical_move(current.as_array(), self.reference(self.target).z, self.backend.motion_limits)
+
+
+class Fix(EndEffectorMotion):
+    """a3 Fix: descend to the object's surface z* + Δf, pressing it to keep it in the box."""
+
+    PRIMITIVE = "fix"
+
+    def __init__(
+        self, *, name: str, arm: str, target: str, delta_f_m: float, remap: Mapping[str, str] | None = None
+    ) -> None:
+        super().__init__(name=name, arm=arm, remap=remap)
+        self.target = target
+        self.delta_f_m = delta_f_m
+
+    def plan(self, arm: Arm, current: Pose4) -> Trajectory:
+        z = self.reference(self.target).z + self.delta_f_m
+        return vertical_move(current.as_array(), z, self.backend.motion_limits)
+
+
+class Leave(EndEffectorMotion):
+    """a4 Leave: return to the initial height z(t0) at the current x, y, θ."""
+
+    PRIMITIVE = "leave"
+    KEYS: ClassVar[Mapping[str, Access]] = ROLE_KEYS
+
+    def plan(self, arm: Arm, current: Pose4) -> Trajectory:
+        return vertical_move(current.as_array(), self.backend.home_pose(arm).z, self.backend.motion_limits)
+
+
+class Reset(EndEffectorMotion):
+    """a5 Reset: return to the initial pose x(t0), out of the top-view camera's way."""
+
+    PRIMITIVE = "reset"
+    KEYS: ClassVar[Mapping[str, Access]] = ROLE_KEYS
+
+    def plan(self, arm: Arm, current: Pose4) -> Trajectory:
+        path = reset_waypoints(current.as_array(), self.backend.home_pose(arm).as_array(), self.backend.box)
+        return through_waypoints(path, self.backend.motion_limits)
+
+
+def skeleton_with_point(skeleton: np.ndarray, point: np.ndarray) -> tuple[np.ndarray, int]:
+    """P^O with p^G inserted in arc-length order, and its index: Hover ends exactly above p^G."""
+    skeleton = np.asarray(skeleton, dtype=float)
+    if len(skeleton) < 2:
+        raise InputError("the skeleton P^O has fewer than two points: nothing to hover along")
+    nearest = int(np.argmin(np.linalg.norm(skeleton - point, axis=1)))
+    direction = skeleton[min(nearest + 1, len(skeleton) - 1)] - skeleton[max(nearest - 1, 0)]
+    after = float(np.dot(point - skeleton[nearest], direction)) > 0
+    index = nearest + 1 if after else nearest
+    return np.insert(skeleton, index, point, axis=0), index

@@ -1,0 +1,47 @@
+"""The reference point generator as a node: p^L, p^G, p^F for this cycle's active arm."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import ClassVar
+
+from py_trees.common import Access, Status
+
+from leobt.behaviors.base import Leaf
+from leobt.errors import LeobtError
+from leobt.geometry.correspondence import split_index
+from leobt.geometry.reference_points import ReferenceParameters, reference_points
+
+
+class PlanReferences(Leaf):
+    """/refs from /template, the latest /perception (s and P^O) and the /active arm."""
+
+    KEYS: ClassVar[Mapping[str, Access]] = {
+        "/template": Access.READ,
+        "/perception": Access.READ,
+        "/active": Access.READ,
+        "/refs": Access.WRITE,
+    }
+
+    def __init__(
+        self,
+        *,
+        name: str,
+        placing_offset_m: float,
+        fixing_distance_m: float,
+        min_advance_m: float,
+        remap: Mapping[str, str] | None = None,
+    ) -> None:
+        super().__init__(name=name, remap=remap)
+        self.parameters = ReferenceParameters(placing_offset_m, fixing_distance_m, min_advance_m)
+
+    def update(self) -> Status:
+        try:
+            template, perception, active = self.read("/template"), self.read("/perception"), self.read("/active")
+            s = split_index(template.length_to_end, perception.outside_length_m)
+            refs = reference_points(template, s, perception.skeleton, active, self.parameters)
+        except (LeobtError, ValueError) as error:
+            return self.fail(f"reference points: {error}")
+        self.write("/refs", refs)
+        end = ", the object's end" if refs.is_end else ""
+        return self.succeed(f"{active.value}: p^L = p*_{refs.k + 1}{end}, p^F = p*_{refs.f + 1}, grasp at {refs.grasping}")

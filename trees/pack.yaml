@@ -1,0 +1,42 @@
+doc: >
+  The paper's cyclic action planner (section "State Machine"): observe, choose the active arm
+  nearer to P^O, then loop grasp, place, release and (when the other arm is now nearer) change
+  the active arm, until no object points are outside the box; the task succeeds when the
+  shape difference e has converged to e* = d_O/2. Each cycle ends with the observation that
+  starts the next one (the paper measures e at the beginning of every loop).
+defaults:
+  delta_h_m: 0.08     # Δh, Hover's height above a reference
+  delta_f_m: 0.012    # Δf, Fix's height above the centre line z* (a PEF-38 rod's top is at 0.019)
+root:
+  sequence:
+    name: pack
+    children:
+      - build_template: {points: 150}
+      - retry:
+          name: first-look
+          attempts: 3
+          child: observe
+      - choose_active_arm
+      - loop_until:
+          name: cycles
+          condition: nothing_outside_box
+          child:
+            sequence:
+              name: cycle
+              children:
+                - next_cycle: {max_cycles: 6}
+                - plan_references: {placing_offset_m: 0.05, fixing_distance_m: 0.10}
+                - subtree: {file: grasp.yaml}
+                - subtree: {file: place.yaml}
+                - subtree: {file: release.yaml}
+                - retry:
+                    name: look
+                    attempts: 3
+                    child: observe
+                - choose_active_arm
+                - selector:
+                    name: change-if-needed
+                    children:
+                      - active_is_nearest
+                      - subtree: {file: change.yaml}
+      - e_converged: {tolerance: 0.25}
