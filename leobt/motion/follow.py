@@ -8,7 +8,8 @@ it is above the target p^G. Placing uses the same follow mode along the template
 Collisions are avoided by construction:
 
 - along the curve, each waypoint is Δh above the highest curve point between its neighbours,
-  so the straight piece between two waypoints is at least Δh above the curve it spans;
+  so the straight piece between two waypoints is at least Δh above the curve it spans (the
+  last waypoint is exactly the paper's target z* + Δh);
 - where the tool passes within ``tool_radius_m + wall_clearance_m`` (horizontally) of a wall,
   both ends of that piece are raised to the rim h_B plus ``wall_clearance_m``;
 - the transit from the current pose to the entry point goes straight when it stays Δh/2
@@ -184,6 +185,7 @@ def _follow(points: np.ndarray, yaws: np.ndarray, entry: int, target: int, hover
         inside = points[(arc >= low) & (arc <= high), 2]
         neighbours = z_curve[max(k - 1, 0) : k + 2]
         heights[k] = max(neighbours.max(), inside.max(initial=-np.inf)) + hover
+    heights[-1] = z_curve[-1] + hover  # the Hover target itself: u = [x*, y*, z* + Δh, θ*]
     return np.column_stack([xy, heights, np.interp(s, arc, yaws)])
 
 

@@ -91,8 +91,8 @@ class PassThrough:
             bend = d_out - d_in
             bend_norm = np.linalg.norm(bend)
             v_curve = math.inf
-            if bend_norm > 1e-12 and chord > 1e-12:
-                curvature = 2 * math.sin(turn) / chord
+            curvature = 2 * math.sin(turn) / chord if chord > 1e-12 else 0.0
+            if bend_norm > 1e-12 and curvature > 1e-12:
                 self.normal_accel[i] = curvature * bend / bend_norm
                 v_curve = min(
                     math.sqrt(CHANGE_MARGIN * a_max[:3].min() / curvature),
