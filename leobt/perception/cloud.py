@@ -25,8 +25,8 @@ class RawCloud:
     """Candidate object points (n, 3) in the box frame (m), z measured from the table.
 
     ``footprint_m`` (n,) is each point's pixel size on the surface (depth / f), ``edge`` (e, 3)
-    the candidates lying at the image border or just beyond the workspace. Flying pixels (mixed returns at depth edges)
-are dropped first.
+    the candidates lying at the image border or just beyond the workspace. Pixels without support from their neighbours
+(flying pixels at depth edges, lone noise) are dropped first.
     """
 
     points: np.ndarray
@@ -95,8 +95,8 @@ def extract(frame: DepthFrame, box: Box, config: PerceptionConfig) -> RawCloud:
         height = depth * slope + (normal @ frame.T_box_camera[:3, 3] + offset)
         keep = valid & (height > config.table_clearance_m) & (height < box.height_m + config.max_height_above_box_m)
     rows, cols = np.nonzero(keep)
-    if config.flying_pixel_jump_m > 0:
-        solid = ~_flying(depth, rows, cols, config.flying_pixel_jump_m)
+    if config.support_jump_m > 0:
+        solid = _supported(depth, keep, rows, cols, config.support_jump_m, config.min_support)
         rows, cols = rows[solid], cols[solid]
     points = _points(frame, rows, cols, a, b)
     points[:, 2] = height[rows, cols]
@@ -114,16 +114,17 @@ def extract(frame: DepthFrame, box: Box, config: PerceptionConfig) -> RawCloud:
     return RawCloud(points[keep_points], footprint[keep_points], edge, valid_fraction, plane)
 
 
-def _flying(depth: np.ndarray, rows: np.ndarray, cols: np.ndarray, jump_m: float) -> np.ndarray:
-    """Flying pixels: a depth farther than ``jump_m`` from each of its four neighbours' (the
-    mixed returns at an object's edge, which sit between the object and the table)."""
+def _supported(depth: np.ndarray, keep: np.ndarray, rows: np.ndarray, cols: np.ndarray, jump_m: float, least: int) -> np.ndarray:
+    """Candidates with at least ``least`` of their 4 neighbours also candidates within ``jump_m``
+    in depth: drops flying pixels (mixed returns between an object's edge and the table) and
+    lone noisy table pixels that rose above the clearance."""
     h, w = depth.shape
     d = depth[rows, cols]
-    isolated = np.ones(len(rows), dtype=bool)
+    support = np.zeros(len(rows), dtype=int)
     for dr, dc in ((0, 1), (0, -1), (1, 0), (-1, 0)):
-        neighbour = depth[np.clip(rows + dr, 0, h - 1), np.clip(cols + dc, 0, w - 1)]
-        isolated &= ~(np.abs(neighbour - d) <= jump_m)
-    return isolated
+        r, c = np.clip(rows + dr, 0, h - 1), np.clip(cols + dc, 0, w - 1)
+        support += keep[r, c] & (np.abs(depth[r, c] - d) <= jump_m) & ((r != rows) | (c != cols))
+    return support >= least
 
 
 def _on_walls(points: np.ndarray, box: Box, config: PerceptionConfig) -> np.ndarray:

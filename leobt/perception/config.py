@@ -24,7 +24,9 @@ class PerceptionConfig:
     plane_threshold_m: float = 0.003  # RANSAC inlier distance
     plane_samples: int = 2000  # candidates are subsampled to about this many pixels
     plane_max_tilt_deg: float = 8.0  # a fitted plane tilted more than this is not the table
-    flying_pixel_jump_m: float = 0.008  # a pixel this far in depth from all 4 neighbours is dropped (0: keep)
+    # A candidate pixel needs min_support of its 4 neighbours to be candidates within this depth.
+    support_jump_m: float = 0.008  # 0 keeps every pixel
+    min_support: int = 2
     table_clearance_m: float = 0.006  # points lower than this are the table or the box floor
     # The ceiling: arms and grippers are above the object; what is higher than h_B + this is cut.
     max_height_above_box_m: float = 0.06
@@ -45,9 +47,11 @@ class PerceptionConfig:
     # Skeletons.
     polar_step_deg: float = 2.0  # the paper's fixed angular interval between rays
     polar_max_crossing_ratio: float = 3.0  # a ray crossing more than this many widths: not polar
-    polar_min_crossing_deg: float = 50.0  # rays must cross the skeleton at least this steeply
+    polar_min_crossing_deg: float = 60.0  # rays must cross the skeleton at least this steeply
     polar_max_radial_gap_m: float = 0.02  # a gap this wide along one ray: the ray meets it twice
+    skeleton_smoothing: int = 2  # passes of a [1, 2, 1]/4 filter along the ordered skeleton
     graph_step_m: float = 0.012  # arc length between skeleton points of the graph method
+    graph_refinements: int = 1  # re-slicings across the centre line found so far
     min_sections: int = 4  # fewer skeleton sections than this is no skeleton
     sampling_correction: bool = True  # add half a pixel footprint to widths and ends (see docs)
 

@@ -19,6 +19,7 @@ from scipy.spatial import cKDTree
 
 from leobt.perception.config import PerceptionConfig
 from leobt.perception.filtering import gaps_between
+from leobt.perception.skeleton import smooth_polyline
 
 
 def neighbour_graph(points: np.ndarray, radius_m: float, max_gap_m: float) -> coo_matrix:
@@ -54,26 +55,51 @@ def geodesic_sections(down: np.ndarray, config: PerceptionConfig, step_m: float)
 
 
 def arc_length_on(points_xy: np.ndarray, polyline_xy: np.ndarray) -> np.ndarray:
-    """Arc length along a polyline of each point's nearest point on it."""
+    """Arc length along a polyline of each point's nearest point on it, the two end segments
+    extended beyond the ends (so points past an end get lengths below 0 or past the end)."""
     a, b = polyline_xy[:-1], polyline_xy[1:]
     seg = b - a
     seg_len2 = np.maximum(np.sum(seg * seg, axis=1), 1e-18)
-    t = np.clip(np.einsum("nmk,mk->nm", points_xy[:, None, :] - a[None], seg) / seg_len2, 0.0, 1.0)
+    t = np.einsum("nmk,mk->nm", points_xy[:, None, :] - a[None], seg) / seg_len2
+    low = np.zeros(len(a))
+    high = np.ones(len(a))
+    low[0], high[-1] = -np.inf, np.inf
+    t = np.clip(t, low, high)
     nearest = a[None] + t[..., None] * seg[None]
     j = np.argmin(np.sum((points_xy[:, None, :] - nearest) ** 2, axis=2), axis=1)
     start = np.concatenate([[0.0], np.cumsum(np.sqrt(seg_len2))])
     return start[j] + t[np.arange(len(points_xy)), j] * np.sqrt(seg_len2[j])
 
 
-def centre_line_sections(down: np.ndarray, config: PerceptionConfig) -> np.ndarray:
-    """Section index of each downsampled point along the object (−1: not part of it)."""
-    coarse = geodesic_sections(down, config, 2 * config.graph_step_m)
-    reached = coarse >= 0
-    labels, inverse = np.unique(coarse[reached], return_inverse=True)
+def _section_means(points_xy: np.ndarray, sections: np.ndarray) -> np.ndarray:
+    """Means of the occupied sections, in section order."""
+    _, inverse = np.unique(sections, return_inverse=True)
     counts = np.bincount(inverse)
-    centres = np.column_stack([np.bincount(inverse, down[reached, k]) / counts for k in range(2)])
-    if len(labels) < 2:
-        return coarse
-    sections = np.full(len(down), -1)
-    sections[reached] = np.floor(arc_length_on(down[reached, :2], centres) / config.graph_step_m).astype(int)
+    return np.column_stack([np.bincount(inverse, points_xy[:, k]) / counts for k in range(2)])
+
+
+def centre_line_sections(down: np.ndarray, config: PerceptionConfig) -> np.ndarray:
+    """Section index of each downsampled point along the object (−1: not part of it).
+
+    The first centre line (geodesic slices about one width long) is refined
+    ``graph_refinements`` times: slicing across the current centre line makes the sections
+    near the ends true cross-sections.
+    """
+    xy_all = down[:, :2]
+    first = geodesic_sections(down, config, config.graph_step_m)
+    reached = first >= 0
+    xy = xy_all[reached]
+    # The first slices are about one object width long (top-view area over length), so that
+    # their means already lie near the centre line even where the object bends.
+    cells = len(np.unique(np.floor(xy / config.voxel_m).astype(np.int64), axis=0))
+    width = cells * config.voxel_m**2 / max((first.max() + 1) * config.graph_step_m, config.graph_step_m)
+    coarse = max(1, int(round(width / config.graph_step_m)))
+    sections = np.where(reached, first // coarse, -1)
+    for _ in range(config.graph_refinements + 1):
+        centres = _section_means(xy, sections[reached])
+        if len(centres) < 2:
+            return sections
+        along = arc_length_on(xy, smooth_polyline(centres, config.skeleton_smoothing))
+        sections = np.full(len(down), -1)
+        sections[reached] = np.floor((along - along.min()) / config.graph_step_m).astype(int)
     return sections

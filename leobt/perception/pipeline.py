@@ -79,13 +79,13 @@ def _skeleton(
         unfit = polar_fit(down, down_section, empty_rays, config)
         skeleton = None
         if config.method == "polar" or not unfit:
-            skeleton = from_sections(down, down_section, raw, raw_section, footprint, True, "polar", config.sampling_correction)
+            skeleton = from_sections(down, down_section, raw, raw_section, footprint, True, "polar", config.sampling_correction, config.skeleton_smoothing)
             if skeleton is not None and not unfit:
                 unfit = crossing_unfit(skeleton.points[1:-1, :2], config.polar_min_crossing_deg)
         if config.method == "polar" or (skeleton is not None and not unfit):
             return skeleton, unfit
     down_section = centre_line_sections(down, config)
-    skeleton = from_sections(down, down_section, raw, down_section[raw_voxel], footprint, False, "graph", config.sampling_correction)
+    skeleton = from_sections(down, down_section, raw, down_section[raw_voxel], footprint, False, "graph", config.sampling_correction, config.skeleton_smoothing)
     return skeleton, unfit
 
 

@@ -4,7 +4,8 @@ Both skeleton methods (polar rays, geodesic graph) cut the object into ordered s
 each section gives one skeleton point p^O_i (the mean of its points, as the paper has it), an
 inner and an outer boundary point p^in_i, p^out_i (the extremes across the object), and a width.
 
-- l_O = Σ‖p^O_i − p^O_{i−1}‖ (paper eq. geometry), over the skeleton with its two end points:
+- l_O = Σ‖p^O_i − p^O_{i−1}‖ (paper eq. geometry), over the skeleton (its section means
+  smoothed by a few passes of a [1, 2, 1]/4 filter) with its two end points:
   the section means stop half a section short of each end, so the skeleton is extended along
   its end tangents to the farthest point of the end sections.
 - d_O = (1/N) Σ‖p^out_i − p^in_i‖, with two documented departures from the letter of the
@@ -60,6 +61,15 @@ def _group_extremes(values: np.ndarray, groups: np.ndarray, count: int) -> tuple
     return order[ends - np.bincount(groups, minlength=count)], order[ends - 1]
 
 
+def smooth_polyline(points: np.ndarray, passes: int) -> np.ndarray:
+    """``passes`` of the weighted [1, 2, 1]/4 filter along an ordered polyline, ends held: the
+    section means jitter by a millimetre or two, which would lengthen l_O by a few percent."""
+    points = points.copy()
+    for _ in range(passes if len(points) > 2 else 0):
+        points[1:-1] = (points[:-2] + 2 * points[1:-1] + points[2:]) / 4
+    return points
+
+
 def from_sections(
     down: np.ndarray,
     down_section: np.ndarray,
@@ -69,6 +79,7 @@ def from_sections(
     radial: bool,
     method: str,
     sampling_correction: bool = True,
+    smoothing: int = 2,
 ) -> Skeleton | None:
     """The skeleton of sections numbered in order (−1: not in any); None if fewer than two.
 
@@ -90,11 +101,27 @@ def from_sections(
     r_ok = r_sec >= 0
     r_pts, r_fp, r_sec = raw[r_keep][r_ok], footprint_m[r_keep][r_ok], r_sec[r_ok]
 
+    # Sections at the ends holding only a corner of the object (fewer than half the median
+    # count) give poor means: they are left to the end points below.
+    counts = np.bincount(d_sec, minlength=n)
+    full = np.nonzero(counts >= 0.5 * np.median(counts))[0]
+    first, last = int(full[0]), int(full[-1])
+    if last - first < 1:
+        return None
+    head_raw, tail_raw = r_pts[r_sec <= first], r_pts[r_sec >= last]
+    keep_d, keep_r = (d_sec >= first) & (d_sec <= last), (r_sec >= first) & (r_sec <= last)
+    d_pts, d_sec = d_pts[keep_d], d_sec[keep_d] - first
+    r_pts, r_fp, r_sec = r_pts[keep_r], r_fp[keep_r], r_sec[keep_r] - first
+    n = last - first + 1
+
     centres = _group_means(d_pts, d_sec, n)
     top = np.full(n, -np.inf)
     np.maximum.at(top, d_sec, d_pts[:, 2])
     centres[:, 2] = top
+    centres = smooth_polyline(centres, smoothing)
     tangent = np.gradient(centres[:, :2], axis=0)
+    if n >= 3:
+        tangent[0], tangent[-1] = centres[2, :2] - centres[0, :2], centres[-1, :2] - centres[-3, :2]
     tangent /= np.maximum(np.linalg.norm(tangent, axis=1, keepdims=True), 1e-12)
     normal = np.column_stack([-tangent[:, 1], tangent[:, 0]])
 
@@ -108,10 +135,9 @@ def from_sections(
     if sampling_correction:
         widths += (r_fp[lo] + r_fp[hi]) / 4
 
-    along = np.sum((r_pts[:, :2] - centres[r_sec, :2]) * tangent[r_sec], axis=1)
-    start = centres[0].copy()
-    start[:2] -= tangent[0] * (max(0.0, -along[r_sec == 0].min()) + (r_fp.mean() / 2 if sampling_correction else 0))
-    end = centres[-1].copy()
-    end[:2] += tangent[-1] * (max(0.0, along[r_sec == n - 1].max()) + (r_fp.mean() / 2 if sampling_correction else 0))
+    half_pixel = r_fp.mean() / 2 if sampling_correction else 0.0
+    start, end = centres[0].copy(), centres[-1].copy()
+    start[:2] -= tangent[0] * (max(0.0, float(np.max((centres[0, :2] - head_raw[:, :2]) @ tangent[0]))) + half_pixel)
+    end[:2] += tangent[-1] * (max(0.0, float(np.max((tail_raw[:, :2] - centres[-1, :2]) @ tangent[-1]))) + half_pixel)
     points = np.vstack([start, centres, end])
     return Skeleton(points=points, inner=inner, outer=outer, widths=widths, method=method)
