@@ -17,6 +17,7 @@ from leobt.errors import LeobtError
 
 COMMANDS: dict[str, str] = {
     "template": "leobt.cli.template",
+    "perceive": "leobt.cli.perceive",
     "validate": "leobt.cli.validate",
     "nodes": "leobt.cli.nodes",
     "render": "leobt.cli.render",
