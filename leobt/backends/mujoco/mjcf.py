@@ -107,15 +107,23 @@ def self_contact_reach(rod: RodDiscretization) -> int:
     return 1 + math.ceil(2 * rod.radius_m / rod.segment_length_m)
 
 
-def _rod_chain(worldbody: ET.Element, rod: RodDiscretization, options: MuJoCoOptions, contact: dict[str, str]) -> None:
+def add_rod_chain(
+    worldbody: ET.Element,
+    rod: RodDiscretization,
+    options: MuJoCoOptions,
+    contact: dict[str, str],
+    clamped_at: tuple[float, float, float] | None = None,
+) -> None:
+    """The rod as nested segment bodies; ``clamped_at`` fixes segment 0 there (a cantilever's clamp)."""
     inertia = rod.physical_inertia()
-    stiffness = rod.joint_stiffnesses()
+    stiffness = rod.joint_stiffnesses(clamped_first=clamped_at is not None)
     parent = worldbody
     for k in range(rod.segments):
-        body = _sub(parent, "body", name=rod_body(k), pos=_f(rod.segment_length_m if k else 0.0, 0, 0))
-        if k == 0:
+        position = clamped_at if k == 0 and clamped_at is not None else (rod.segment_length_m if k else 0.0, 0, 0)
+        body = _sub(parent, "body", name=rod_body(k), pos=_f(*position))
+        if k == 0 and clamped_at is None:
             _sub(body, "freejoint", name="rod_free")
-        else:
+        elif k > 0:  # a clamped segment 0 has no joint: it is part of the world
             spring = stiffness[k - 1]
             _sub(body, "joint", name=f"rod_joint_{k}", type_="ball", stiffness=_f(spring),
                  damping=_f(options.damping_time_s * spring))
@@ -180,7 +188,7 @@ def scene_xml(scenario: Scenario, options: MuJoCoOptions, rod: RodDiscretization
         _sub(world, "geom", name=name, type_="box", size=_f(*((wall.upper - wall.lower) / 2)),
              pos=_f(*((wall.upper + wall.lower) / 2)), rgba="0.6 0.45 0.3 1", **obstacle)
     _sub(world, "camera", **camera_attributes(scenario.camera))
-    _rod_chain(world, rod, options, contact)
+    add_rod_chain(world, rod, options, contact)
     for arm in Arm:
         _gripper(world, arm, gripper, contact, coupling_m=ur3.COUPLING_M if scenario.arm_model == "ur3" else 0.0)
     if scenario.arm_model == "ur3":

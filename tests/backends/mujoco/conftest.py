@@ -1,0 +1,15 @@
+"""The fixture every MuJoCo test starts from: the short scene of mujoco_scenes."""
+
+from __future__ import annotations
+
+import pytest
+from mujoco_scenes import short_scenario
+
+from leobt.backends.mujoco.backend import MuJoCoBackend
+
+
+@pytest.fixture
+def backend():
+    sim = MuJoCoBackend(short_scenario())
+    yield sim
+    sim.close()

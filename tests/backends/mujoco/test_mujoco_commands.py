@@ -1,0 +1,165 @@
+"""Grasp, follow, release, press-and-hold, spring-back and halt on MuJoCo, run for real."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from mujoco_scenes import ROD_Y_M, grip, move, rod_point, short_scenario, wait
+
+from leobt.arms import Arm
+from leobt.backends.base import CommandState
+from leobt.backends.mujoco.backend import MuJoCoBackend
+from leobt.motion import MotionLimits, point_to_point
+
+
+def grasp(sim: MuJoCoBackend, arm: Arm, fraction: float) -> np.ndarray:
+    """Hover over the rod point, approach it at the centre-line height z*, close: the grasp point."""
+    point = rod_point(sim, fraction)
+    assert move(sim, arm, [point[0], point[1], 0.15, 0.0]).state is CommandState.SUCCEEDED
+    assert move(sim, arm, [point[0], point[1], point[2], 0.0]).state is CommandState.SUCCEEDED
+    assert grip(sim, arm, True).state is CommandState.SUCCEEDED
+    return point
+
+
+def test_a_closed_gripper_holds_the_rod_and_it_follows_the_tool(backend):
+    grasp(backend, Arm.RIGHT, 0.2)
+    assert backend.holding(Arm.RIGHT) and backend.gripper_closed(Arm.RIGHT)
+    tool = backend.pose(Arm.RIGHT).position
+    held = rod_point(backend, 0.2) - tool
+    assert move(backend, Arm.RIGHT, [*(tool + [0.0, 0.0, 0.12]), 0.0]).state is CommandState.SUCCEEDED
+    goal = [0.05, -0.05, 0.2, 0.6]
+    backend.start_motion(Arm.RIGHT, point_to_point(backend.pose(Arm.RIGHT).as_array(), np.array(goal), backend.motion_limits))
+    worst = 0.0
+    while backend.command_status(Arm.RIGHT).state is CommandState.RUNNING:
+        backend.step()
+        pose = backend.pose(Arm.RIGHT)
+        c, s = math.cos(pose.theta), math.sin(pose.theta)
+        rotated = np.array([c * held[0] - s * held[1], s * held[0] + c * held[1], held[2]])
+        worst = max(worst, float(np.linalg.norm(rod_point(backend, 0.2) - pose.position - rotated)))
+    assert backend.command_status(Arm.RIGHT).state is CommandState.SUCCEEDED
+    assert backend.pose(Arm.RIGHT).as_array() == pytest.approx(goal, abs=1e-9)
+    assert worst < 0.003  # the held point rides with the tool within 3 mm while it turns and moves
+    assert backend.fault() is None
+
+
+def test_closing_on_nothing_fails_with_the_reason(backend):
+    home = backend.pose(Arm.LEFT)
+    status = grip(backend, Arm.LEFT, True)
+    assert status.state is CommandState.FAILED and "closed on nothing" in status.reason
+    assert backend.gripper_closed(Arm.LEFT) and not backend.holding(Arm.LEFT)
+    assert backend.pose(Arm.LEFT) == home
+
+
+def test_opening_releases_the_rod_where_it_was_put(backend):
+    grasp(backend, Arm.RIGHT, 0.2)
+    tool = backend.pose(Arm.RIGHT).position
+    assert move(backend, Arm.RIGHT, [tool[0], tool[1] + 0.06, tool[2], 0.0]).state is CommandState.SUCCEEDED
+    placed = rod_point(backend, 0.2)
+    assert grip(backend, Arm.RIGHT, False).state is CommandState.SUCCEEDED
+    assert not backend.holding(Arm.RIGHT) and not backend.gripper_closed(Arm.RIGHT)
+    assert move(backend, Arm.RIGHT, [*(backend.pose(Arm.RIGHT).position + [0.0, 0.0, 0.1]), 0.0]).state is CommandState.SUCCEEDED
+    # The rod does not come up with the open gripper, and friction on the table keeps the drag.
+    assert np.linalg.norm(rod_point(backend, 0.2) - placed) < 0.01
+    assert rod_point(backend, 0.2)[2] == pytest.approx(backend.scenario.leo.width_m / 2, abs=1e-3)
+
+
+def test_a_pressing_gripper_holds_the_rod_while_the_other_drags_its_end(backend):
+    """Fix: the closed assistant presses the rod onto the table; the active arm pulls the far end."""
+    assert grip(backend, Arm.LEFT, True).state is CommandState.FAILED  # closed on nothing, ready to press
+    pressed = rod_point(backend, 0.5)
+    surface = pressed[2] + backend.scenario.leo.width_m / 2
+    reach_below = backend.gripper.reach_below_m
+    assert move(backend, Arm.LEFT, [pressed[0], pressed[1], 0.15, 0.0]).state is CommandState.SUCCEEDED
+    squeeze = 0.004
+    assert move(backend, Arm.LEFT, [pressed[0], pressed[1], surface + reach_below - squeeze, 0.0]).state is CommandState.SUCCEEDED
+    grasp(backend, Arm.RIGHT, 0.1)
+    tool = backend.pose(Arm.RIGHT).position
+    assert move(backend, Arm.RIGHT, [tool[0], tool[1] + 0.08, tool[2] + 0.03, 0.0]).state is CommandState.SUCCEEDED
+    assert backend.fault() is None
+    under = rod_point(backend, 0.5)
+    assert np.linalg.norm(under[:2] - pressed[:2]) < 0.01  # held in place by the presser's friction
+    assert under[2] < pressed[2]  # squeezed into the table's soft contact, never through it
+    assert under[2] > pressed[2] - 0.005
+
+
+def test_the_bent_rod_springs_back_when_released(backend):
+    """Bend the rod sideways around a presser, release: the elastic rod straightens again."""
+    assert grip(backend, Arm.LEFT, True).state is CommandState.FAILED
+    pressed = rod_point(backend, 0.55)
+    assert move(backend, Arm.LEFT, [pressed[0], pressed[1], 0.12, 0.0]).state is CommandState.SUCCEEDED
+    depth = pressed[2] + backend.scenario.leo.width_m / 2 + backend.gripper.reach_below_m - 0.004
+    assert move(backend, Arm.LEFT, [pressed[0], pressed[1], depth, 0.0]).state is CommandState.SUCCEEDED
+    grasp(backend, Arm.RIGHT, 0.05)
+    tool = backend.pose(Arm.RIGHT).position
+    assert move(backend, Arm.RIGHT, [tool[0], tool[1] + 0.07, tool[2], 0.0]).state is CommandState.SUCCEEDED
+    bent = rod_point(backend, 0.0)[1] - ROD_Y_M
+    assert bent > 0.05
+    assert grip(backend, Arm.RIGHT, False).state is CommandState.SUCCEEDED
+    assert move(backend, Arm.RIGHT, [*(backend.pose(Arm.RIGHT).position + [0.0, 0.0, 0.08]), 0.0]).state is CommandState.SUCCEEDED
+    for _ in range(30):
+        backend.step()
+    after = rod_point(backend, 0.0)[1] - ROD_Y_M
+    # E·I of PEF pushes the end back against the table's friction: most of the bend is gone.
+    assert after < 0.5 * bent
+    assert backend.fault() is None
+
+
+def test_halting_decelerates_within_the_limits_and_fails_the_motion(backend):
+    start = backend.pose(Arm.LEFT).as_array()
+    limits = backend.motion_limits
+    backend.start_motion(Arm.LEFT, point_to_point(start, start + [0.0, -0.3, 0.0, 0.0], limits))
+    for _ in range(15):
+        backend.step()
+    moving = backend.pose(Arm.LEFT).as_array()
+    backend.halt(Arm.LEFT)
+    status = backend.command_status(Arm.LEFT)
+    assert status.state is CommandState.FAILED and "halted" in status.reason
+    positions = [moving]
+    for _ in range(30):
+        backend.step()
+        positions.append(backend.pose(Arm.LEFT).as_array())
+    travel = np.abs(positions[-1][1] - moving[1])
+    # From at most v_max, braking at a_max with jerk j: v²/(2a) + v·a/(2j)-ish, well under 7 cm.
+    v, a, j = limits.velocity[1], limits.acceleration[1], limits.jerk[1]
+    assert 0.0 < travel < v**2 / (2 * a) + v * a / j
+    assert np.linalg.norm(positions[-1] - positions[-2]) < 1e-9  # at rest
+    assert backend.command_status(Arm.LEFT).state is CommandState.FAILED
+
+
+@pytest.mark.parametrize(
+    "offset, limits, reason",
+    [
+        ([0.02, 0.0, 0.0, 0.0], None, "from the arm"),
+        ([0.0, 0.0, 0.0, 0.0], MotionLimits(velocity=(1.0, 1.0, 1.0, 1.5)), "velocity limits"),
+    ],
+)
+def test_a_trajectory_the_arm_cannot_start_is_refused_with_the_reason(backend, offset, limits, reason):
+    start = backend.pose(Arm.RIGHT).as_array() + offset
+    trajectory = point_to_point(start, start + [0.0, 0.05, 0.0, 0.0], limits or backend.motion_limits)
+    backend.start_motion(Arm.RIGHT, trajectory)
+    status = backend.command_status(Arm.RIGHT)
+    assert status.state is CommandState.FAILED and reason in status.reason
+    backend.step()
+    assert backend.pose(Arm.RIGHT).as_array() == pytest.approx(backend.home_pose(Arm.RIGHT).as_array())
+
+
+def test_a_trajectory_below_the_table_is_refused(backend):
+    start = backend.pose(Arm.RIGHT).as_array()
+    backend.start_motion(Arm.RIGHT, point_to_point(start, [0.25, -0.3, 0.005, 0.0], backend.motion_limits))
+    status = backend.command_status(Arm.RIGHT)
+    assert status.state is CommandState.FAILED and "below the table" in status.reason
+
+
+def test_the_ur3_links_follow_the_tool_and_refuse_what_is_out_of_reach():
+    sim = MuJoCoBackend(short_scenario(arm_model="ur3"))
+    point = rod_point(sim, 0.2)
+    assert move(sim, Arm.RIGHT, [point[0], point[1], 0.15, 0.3]).state is CommandState.SUCCEEDED
+    mount = sim._ur3._mounts[Arm.RIGHT]
+    assert mount.tool_pose(sim._ur3.joints[Arm.RIGHT]) == pytest.approx(sim.pose(Arm.RIGHT).as_array(), abs=1e-6)
+    start = sim.pose(Arm.RIGHT).as_array()
+    sim.start_motion(Arm.RIGHT, point_to_point(start, [1.2, 0.0, 0.15, 0.0], MotionLimits()))
+    status = sim.command_status(Arm.RIGHT)
+    sim.close()
+    assert status.state is CommandState.FAILED and "cannot reach" in status.reason

@@ -1,0 +1,128 @@
+"""The generated MJCF: the rod's mass and springs, the cell's walls, the camera, the cantilever."""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+
+import mujoco
+import numpy as np
+import pytest
+
+from leobt.backends.base import Backend, Capability
+from leobt.backends.mujoco.backend import MuJoCoBackend
+from leobt.backends.mujoco.cantilever import cantilever
+from leobt.backends.mujoco.camera import DepthCamera
+from leobt.backends.mujoco.mjcf import rod_body
+from leobt.backends.registry import backend_capabilities, create_backend
+from leobt.backends.sim.elastica import elastica_droop_m
+from leobt.catalog import MATERIALS, parse_object
+from leobt.scenario import CameraSpec
+
+from mujoco_scenes import ROD_FIRST_END_X_M, ROD_Y_M, short_scenario
+
+
+def test_the_registry_builds_it_and_it_satisfies_the_protocol(backend):
+    assert backend_capabilities("mujoco") == frozenset(Capability)
+    assert isinstance(backend, Backend)
+    other = create_backend("mujoco", short_scenario())
+    assert other.name == "mujoco" and other.time() == 0.0
+    other.close()
+    other.close()
+
+
+def test_the_chain_weighs_rho_a_l_and_its_springs_are_ei_over_l(backend):
+    leo = backend.scenario.leo
+    model = backend.model
+    segments = [model.body(rod_body(k)).id for k in range(backend.rod.segments)]
+    assert model.body_mass[segments].sum() == pytest.approx(leo.mass_kg, rel=1e-9)
+    ell = leo.length_m / backend.rod.segments
+    assert model.jnt_stiffness[model.jnt_type == mujoco.mjtJoint.mjJNT_BALL] == pytest.approx(
+        leo.bending_stiffness_nm2 / ell
+    )
+
+
+def test_the_rod_starts_on_the_table_where_the_scenario_puts_it(backend):
+    nodes = backend.true_centreline()
+    radius = backend.scenario.leo.width_m / 2
+    assert nodes[:, 2] == pytest.approx(radius, abs=2e-4)  # resting on the table top, z = 0
+    assert nodes[:, 1] == pytest.approx(ROD_Y_M, abs=2e-4)
+    assert nodes[0, 0] == pytest.approx(ROD_FIRST_END_X_M, abs=2e-4)
+    assert nodes[0, 0] - nodes[-1, 0] == pytest.approx(backend.scenario.leo.length_m, abs=1e-3)
+
+
+def test_depth_frames_back_project_onto_the_table_the_walls_and_the_rod():
+    sim = MuJoCoBackend(short_scenario(camera=CameraSpec(noise_m=0.0, dropout=0.0)))
+    frame = sim.capture()
+    sim.close()
+    assert frame.depth.shape == (480, 640)
+    assert np.allclose(frame.K, sim.scenario.camera.K) and np.allclose(frame.T_box_camera, sim.scenario.camera.T_box_camera)
+    v, u = np.nonzero(frame.depth > 0)
+    z = frame.depth[v, u]
+    rays = np.linalg.inv(frame.K) @ np.vstack([u, v, np.ones_like(u)])
+    points = (frame.T_box_camera[:3, :3] @ (rays * z) + frame.T_box_camera[:3, 3:4]).T
+    box = sim.box
+    on_table = (points[:, 1] > box.width_m / 2 + 0.03) & (points[:, 1] < 0.4)  # beyond the box's +y wall
+    assert on_table.sum() > 10_000
+    assert np.abs(points[on_table, 2]).max() < 1e-3
+    rod_top = (np.abs(points[:, 1] - ROD_Y_M) < 0.002) & (points[:, 0] < ROD_FIRST_END_X_M - 0.05) & (
+        points[:, 0] > ROD_FIRST_END_X_M - 0.35
+    )
+    assert rod_top.sum() > 100
+    assert points[rod_top, 2] == pytest.approx(sim.scenario.leo.width_m, abs=1.5e-3)
+    wall_top = (np.abs(points[:, 0]) < 0.1) & (np.abs(points[:, 1] - (box.width_m / 2 + 0.0025)) < 0.001)
+    assert wall_top.sum() > 50
+    assert points[wall_top, 2] == pytest.approx(box.height_m, abs=1e-3)
+
+
+def test_a_point_projects_where_the_intrinsics_say():
+    camera = CameraSpec(noise_m=0.0, dropout=0.0)
+    sim = MuJoCoBackend(short_scenario(camera=camera))
+    root = ET.fromstring(sim.mjcf)
+    target = np.array([0.05, 0.08, 0.3])
+    ET.SubElement(root.find("worldbody"), "geom", type="sphere", size="0.02", pos=" ".join(map(str, target)),
+                  contype="0", conaffinity="0")
+    model = mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    renderer = DepthCamera(model, camera, np.random.default_rng(0))
+    depth = renderer.ideal_depth(data)
+    renderer.close()
+    sim.close()
+    in_camera = np.linalg.inv(camera.T_box_camera) @ np.append(target, 1.0)
+    expected = (camera.K @ in_camera[:3])[:2] / in_camera[2]
+    v, u = np.nonzero((depth > 0) & (depth < in_camera[2] + 0.02))
+    # The image of a sphere is an ellipse centred a little outwards of the projected centre:
+    # by ~(r/z)² of its offset from the principal point, here < 0.2 px.
+    assert abs(u.mean() - expected[0]) < 0.3 and abs(v.mean() - expected[1]) < 0.3
+    assert depth[v, u].min() == pytest.approx(in_camera[2] - 0.02, abs=2e-4)
+
+
+def test_frames_carry_the_seeded_l515_noise():
+    first, second = (MuJoCoBackend(short_scenario(seed=3)) for _ in range(2))
+    a, b = first.capture(), second.capture()
+    ideal = first._camera.ideal_depth(first.data)
+    first.close()
+    second.close()
+    assert np.array_equal(a.depth, b.depth)
+    dropped = (a.depth == 0) & (ideal > 0)
+    assert dropped.mean() == pytest.approx(first.scenario.camera.dropout, abs=0.005)
+    kept = (a.depth > 0) & (ideal > 0)
+    relative = (a.depth[kept] - ideal[kept]) / ideal[kept] ** 2
+    assert relative.std() == pytest.approx(first.scenario.camera.noise_m, rel=0.05)
+
+
+@pytest.mark.parametrize("code", sorted(MATERIALS))
+def test_the_cantilever_droops_as_the_elastica(code):
+    leo = parse_object(f"{code}-300")
+    result = cantilever(leo)
+    assert result.droop_m / elastica_droop_m(leo, leo.length_m) == pytest.approx(1.0, abs=0.02)
+
+
+def test_the_small_droop_limit_is_the_linear_beam():
+    """A short stiff cantilever: the tip falls w·L⁴/(8·E·I)."""
+    leo = parse_object("PEF-150")
+    weight = leo.material.density_kg_m3 * 9.81 * leo.section.area_m2
+    linear = weight * leo.length_m**4 / (8 * leo.bending_stiffness_nm2)
+    assert cantilever(leo).droop_m == pytest.approx(linear, rel=0.02)
+    assert math.isfinite(linear)
