@@ -215,13 +215,14 @@ class URRTDEBackend:
                 self._twin.step()
 
     def _wait_period(self) -> None:
-        control = next(iter(self._arms.values())).interfaces.control
+        """initPeriod/waitPeriod on the first arm's controller: both arms share the rate."""
+        driver = next(iter(self._arms.values()))
         try:
             if self._period_start is not None:
-                control.waitPeriod(self._period_start)
-            self._period_start = control.initPeriod()
+                driver.interfaces.control.waitPeriod(self._period_start)
+            self._period_start = driver.interfaces.control.initPeriod()
         except RuntimeError as error:
-            self._stop_all(f"lost the connection while waiting for the control period: {error}")
+            self._stop_all(f"lost the connection to the {driver.label} while waiting for the control period: {error}")
 
     def _control_cycle(self) -> None:
         for driver in self._arms.values():

@@ -67,7 +67,11 @@ class RobotiqGripper:
         except OSError as error:
             raise GripperError(f"cannot reach the {self._where}: {error} (is the Robotiq URCap installed?)") from None
         self._lines = self._socket.makefile("rb")
-        self._activate(timeout_s)
+        try:
+            self._activate(timeout_s)
+        except GripperError:
+            self.disconnect()
+            raise
 
     def _request(self, line: str) -> str:
         try:
