@@ -44,6 +44,12 @@ START_TOLERANCE_RAD = 0.05
 """How far a trajectory's start may be from the arm's pose (a plan made from a stale pose)."""
 GRIPPER_PENETRATION_M = 0.003
 """How deep a finger or palm may go into the table or a wall before it counts as a collision."""
+_INSTABILITY_WARNINGS = {
+    mujoco.mjtWarning.mjWARN_BADQPOS: "position",
+    mujoco.mjtWarning.mjWARN_BADQVEL: "velocity",
+    mujoco.mjtWarning.mjWARN_BADQACC: "acceleration",
+}
+"""MuJoCo's own checks: on these it resets the state to the model's reference, so they must end the run."""
 STARTUP_SETTLE_S = 0.5
 """The rod is let settle on the table this long before the clock starts (its start is not at rest)."""
 
@@ -117,7 +123,7 @@ class MuJoCoBackend:
         )
         self._viewer = self._open_viewer() if gui else None
         self._settle()
-        self._clock_offset_s = self.data.time
+        self._physics_steps = 0
         self._closed = False
 
     # ----- the Backend protocol -----
@@ -194,7 +200,7 @@ class MuJoCoBackend:
 
     def time(self) -> float:
         """Simulated seconds since the start (after the rod settled)."""
-        return self.data.time - self._clock_offset_s
+        return self._physics_steps * self.options.dt
 
     def step(self) -> None:
         """One control period: ``substeps`` physics steps with the tools on their trajectories."""
@@ -204,6 +210,7 @@ class MuJoCoBackend:
             for arm in Arm:
                 self._advance_arm(arm, self.options.dt)
             mujoco.mj_step(self.model, self.data)
+            self._physics_steps += 1
         message = self._guard()
         if message:
             self._set_fault(message)
@@ -261,7 +268,7 @@ class MuJoCoBackend:
         """Move the tool along its trajectory and the fingers towards their target, one step."""
         state = self._arms[arm]
         if state.trajectory is not None:
-            elapsed = self.data.time + dt - self._clock_offset_s - state.trajectory_start_s
+            elapsed = (self._physics_steps + 1) * dt - state.trajectory_start_s
             state.pose = state.trajectory.sample(elapsed).position
             self._place_tool(arm)
             if elapsed >= state.trajectory.duration - 1e-9:
@@ -344,17 +351,21 @@ class MuJoCoBackend:
 
     def _guard(self) -> str | None:
         """The first guard that trips, as a message, or None."""
-        warning = self.data.warning[int(mujoco.mjtWarning.mjWARN_BADQACC)]
-        if warning.number > 0:
-            return f"MuJoCo found the simulation unstable (bad acceleration at degree of freedom {warning.lastinfo})"
+        for kind, what in _INSTABILITY_WARNINGS.items():
+            warning = self.data.warning[int(kind)]
+            if warning.number > 0:
+                return (
+                    f"MuJoCo found the simulation unstable (NaN, infinite or huge {what} at degree of freedom "
+                    f"{warning.lastinfo}) and reset it"
+                )
         nodes = self._chain.nodes(self.data)
         linear, angular = self._chain.velocities(self.model, self.data)
         radius = self.rod.radius_m
         return (
             guards.check_finite(nodes, linear, angular)
-            or guards.check_speed(linear, self._guard_limits, angular)
             or guards.check_table(nodes, radius, self.scenario.table, self._guard_limits)
             or guards.check_walls(nodes, radius, self._walls, self._guard_limits)
+            or guards.check_speed(linear, self._guard_limits, angular)
             or self._gripper_collision()
         )
 
