@@ -85,7 +85,8 @@ def _skeleton(
         if config.method == "polar" or (skeleton is not None and not unfit):
             return skeleton, unfit
     down_section = centre_line_sections(down, config)
-    skeleton = from_sections(down, down_section, raw, down_section[raw_voxel], footprint, False, "graph", config.sampling_correction, config.skeleton_smoothing)
+    raw_section = np.where(raw_voxel >= 0, down_section[raw_voxel], -1)
+    skeleton = from_sections(down, down_section, raw, raw_section, footprint, False, "graph", config.sampling_correction, config.skeleton_smoothing)
     return skeleton, unfit
 
 
@@ -108,7 +109,7 @@ def perceive(frame: DepthFrame, box: Box, config: PerceptionConfig = PerceptionC
 
     lx, ly = box.length_m / 2, box.width_m / 2
     down_inside = (np.abs(down[:, 0]) < lx) & (np.abs(down[:, 1]) < ly)
-    inside = down_inside[voxel]
+    inside = (np.abs(points[:, 0]) < lx) & (np.abs(points[:, 1]) < ly)
     split = {"inside_points": points[inside], "outside_points": points[~inside], **common}
     if len(raw.edge) and np.isfinite(cKDTree(down).query(raw.edge, distance_upper_bound=config.cluster_radius_m)[0]).any():
         where = "the workspace limit" if config.workspace_half_m is not None else "the image border"
@@ -120,7 +121,7 @@ def perceive(frame: DepthFrame, box: Box, config: PerceptionConfig = PerceptionC
         return Perception(True, "", length_m=inside_area / top, width_m=top, **split)
 
     out = ~down_inside
-    remap = np.cumsum(out) - 1
+    remap = np.where(out, np.cumsum(out) - 1, -1)  # raw points outside whose voxel is inside: −1
     skeleton, unfit = _skeleton(down[out], points[~inside], remap[voxel[~inside]], footprint[~inside], config)
     if skeleton is None or len(skeleton.points) < config.min_sections + 2:
         return Perception(False, "too few object points outside the box to form a skeleton", polar_unfit=unfit, **split)

@@ -1,0 +1,105 @@
+"""perceive on rendered frames of known rods: order, centre line, l_O, d_O, the split, failures."""
+
+import numpy as np
+
+from leobt.catalog import parse_object
+from leobt.geometry.correspondence import cumulative_length
+from leobt.perception import DepthFrame, PerceptionConfig, perceive
+from leobt.perception.graph import arc_length_on
+from leobt.perception.synthetic import straight_centreline
+
+from .conftest import frame_of
+
+
+def _distance_to_line(points_xy: np.ndarray, line_xy: np.ndarray) -> np.ndarray:
+    """Distance of points to a densely sampled polyline (its vertices)."""
+    return np.min(np.linalg.norm(points_xy[:, None] - line_xy[None], axis=2), axis=1)
+
+
+def _check_skeleton(result, leo, line, box):
+    """The skeleton follows the true centre line, in order, ending at the end farther from the box."""
+    assert result.ok, result.reason
+    assert abs(result.length_m / leo.length_m - 1) < 0.03
+    assert abs(result.width_m / leo.width_m - 1) < 0.10
+    xy = result.skeleton[:, :2]
+    assert np.mean(_distance_to_line(xy, line[:, :2])) < 0.004
+    step = np.diff(arc_length_on(xy, line[:, :2]))
+    assert np.all(step > -0.002) or np.all(step < 0.002), "skeleton out of order"
+    # Centre-line height: the rod lies on the table, its axis at d_O/2.
+    assert np.median(np.abs(result.skeleton[1:-1, 2] - leo.width_m / 2)) < 0.005
+    box_gap = lambda p: np.linalg.norm(np.maximum(np.abs(p) - [box.length_m / 2, box.width_m / 2], 0))  # noqa: E731
+    assert box_gap(xy[-1]) >= box_gap(xy[0])
+
+
+def test_arc_uses_the_polar_method(arc_scene, box):
+    leo, line, frame = arc_scene
+    result = perceive(frame, box)
+    assert result.method == "polar" and result.polar_unfit == ""
+    _check_skeleton(result, leo, line, box)
+    assert len(result.inside_points) == 0 and result.nothing_outside is False
+
+
+def test_straight_rod_beside_the_box_falls_back_to_the_graph(straight_scene, box):
+    leo, line, frame = straight_scene
+    result = perceive(frame, box)
+    assert result.method == "graph" and result.polar_unfit
+    _check_skeleton(result, leo, line, box)
+
+
+def test_s_shape_is_ordered_by_the_graph(s_scene, box):
+    leo, line, frame = s_scene
+    result = perceive(frame, box)
+    assert result.method == "graph"
+    _check_skeleton(result, leo, line, box)
+
+
+def test_the_method_can_be_forced(arc_scene, box):
+    leo, line, frame = arc_scene
+    result = perceive(frame, box, PerceptionConfig(method="graph"))
+    assert result.method == "graph"
+    _check_skeleton(result, leo, line, box)
+
+
+def test_partly_packed_rod_is_split_at_the_wall(packed_scene, box):
+    leo, line, frame = packed_scene
+    result = perceive(frame, box)
+    assert result.ok, result.reason
+    inside = result.inside_points
+    assert len(inside) > 100
+    assert np.all(np.abs(inside[:, 0]) < box.length_m / 2) and np.all(np.abs(inside[:, 1]) < box.width_m / 2)
+    out = np.abs(result.outside_points[:, :2])
+    assert np.all((out[:, 0] >= box.length_m / 2) | (out[:, 1] >= box.width_m / 2))
+    assert np.all(result.outside_points[:, 0] > 0.1)  # the rod leaves over the +x wall
+    # P^O starts where the rod leaves the box and ends at its free end (x = 0.60 m).
+    assert abs(result.skeleton[0, 0] - box.length_m / 2) < 0.02
+    assert abs(result.skeleton[-1, 0] - 0.60) < 0.01
+    outside = line[line[:, 0] >= box.length_m / 2]
+    assert abs(result.outside_length_m / cumulative_length(outside)[-1] - 1) < 0.04
+    assert abs(result.length_m / cumulative_length(line)[-1] - 1) < 0.06  # packed part from its area
+
+
+def test_occlusion_gap_is_bridged(arc_scene, box):
+    leo, line, frame = arc_scene
+    depth = frame.depth.copy()
+    depth[:, 300:330] = 0.0  # a band with no return across the rod, as a gripper's shadow
+    result = perceive(DepthFrame(depth, frame.K, frame.T_box_camera), box)
+    assert result.ok, result.reason
+    assert np.mean(_distance_to_line(result.skeleton[:, :2], line[:, :2])) < 0.006
+
+
+def test_failures_are_results(arc_scene, box):
+    _, _, frame = arc_scene
+    nan = perceive(DepthFrame(np.full(frame.shape, np.nan), frame.K, frame.T_box_camera), box)
+    assert not nan.ok and "no valid depth" in nan.reason
+    table = np.where(frame.depth > 0, frame.T_box_camera[2, 3], 0.0)  # a flat table 1.1 m below
+    empty = perceive(DepthFrame(table, frame.K, frame.T_box_camera), box)
+    assert not empty.ok and empty.reason == "no object in view"
+    cut = perceive(frame, box, PerceptionConfig(workspace_half_m=(0.2, 0.5)))  # the arc reaches |x| = 0.29 m
+    assert not cut.ok and "cut by the workspace" in cut.reason
+
+
+def test_object_cut_by_the_image_border(box):
+    leo = parse_object("PEF-558")
+    line = straight_centreline(leo.length_m, (0.1, -0.3), 0.0, leo.width_m / 2)  # runs past x = 0.66
+    result = perceive(frame_of(line, "PEF-558", camera={"height_m": 0.8}), box)
+    assert not result.ok and result.reason == "object cut by the image border"
