@@ -16,7 +16,10 @@ and gravity; checked by the cantilever in bench/fidelity.py):
   quasi-static, so scaling I by ~100 raises the stable step tenfold and changes what matters
   (the rod's shape under the grippers) by ~2 mm; the equilibrium is independent of I.
 - Angular damping divided by Is, so the rotational drag force stays what it was before scaling.
-- Spring damping c = 2·ζ·sqrt(k·I_joint) with ζ = 0.5: a damping torque −c·ω vanishes at rest.
+- Spring damping c = 2·ζ·sqrt(k·I_joint), 0 by default: applied explicitly, as the springs
+  are, it destabilised PyBullet's chain at steps the undamped springs hold (PEF-600, 1/480 s:
+  ζ = 0.5 froze the cantilever at 3.3 times its droop, ζ = 0 gave 1.02); the engine's drag on
+  the segments damps the bending modes instead. Any damping torque −c·ω vanishes at rest.
 """
 
 from __future__ import annotations
@@ -54,7 +57,7 @@ class RodDiscretization:
     leo: LEO
     segments: int = 20
     inertia_scale: float = 100.0
-    spring_damping_ratio: float = 0.5
+    spring_damping_ratio: float = 0.0
 
     def __post_init__(self) -> None:
         if self.segments < 2:
@@ -120,13 +123,14 @@ class RodDiscretization:
 
     @property
     def stable_step_s(self) -> float:
-        """A step at which the explicit springs stay stable: 0.6·sqrt(I_joint / 2k).
+        """A step at which the explicit springs stay stable: 1.5·sqrt(I_joint / 2k).
 
-        Measured in PyBullet (cantilever, clamped first joint 2k, Is 100): PEF-600 in 20
-        segments holds its shape up to 1.2e-3 s and freezes wrong at 1.4e-3 s; PEF-300 holds to
-        4e-4 s. This bound gives 7e-4 and 2.7e-4 s: a margin of ~1.5.
+        Measured in PyBullet (cantilever, clamped first joint 2k, Is 100, no spring damping):
+        PEF-600 in 20 segments keeps its static shape up to 2.1e-3 s and freezes wrong at
+        2.5e-3 s; PEF-300 in 20 segments keeps it at 8e-4 s, not at 1.2e-3 s. That is
+        1.8 to 2.1 times sqrt(I_joint / 2k); 1.5 leaves a margin of ~1.2.
         """
-        return 0.6 * math.sqrt(self.joint_inertia_kgm2 / (2 * self.joint_stiffness_nm_per_rad))
+        return 1.5 * math.sqrt(self.joint_inertia_kgm2 / (2 * self.joint_stiffness_nm_per_rad))
 
     def angular_damping(self, unscaled: float) -> float:
         """Angular damping for the scaled inertia: the unscaled coefficient / Is (same drag)."""

@@ -1,0 +1,1 @@
+"""The PyBullet backend: the packing cell simulated headless, in lockstep with the tree."""

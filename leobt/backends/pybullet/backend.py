@@ -1,0 +1,301 @@
+"""PyBulletBackend: the packing cell simulated in lockstep with the tree, on a simulated clock.
+
+One :meth:`step` is one control period: ``substeps`` physics steps, and at each of them every
+running trajectory is sampled and its gripper's drive constraint moved there, and the rod's
+springs are applied. Commands follow leobt.backends.base: starting one never raises, a refusal
+is a FAILED status with its reason. After every period the guards check the object and the
+arms; a fault ends the run and fails every command with what happened and when.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pybullet as p
+
+from leobt.arms import Arm
+from leobt.backends.base import Capability, CommandState, CommandStatus, Fault
+from leobt.backends.pybullet.camera import Camera, Render
+from leobt.backends.pybullet.gripper import CLOSING_TIME_S, RELEASE_RAMP_S, Gripper, GripperGeometry
+from leobt.backends.pybullet.options import PyBulletOptionError, options_from_mapping
+from leobt.backends.pybullet.scene import build_table, build_walls
+from leobt.backends.sim import guards
+from leobt.backends.sim.depth_noise import noisy_depth
+from leobt.backends.sim.jaws import enclosed_segments
+from leobt.backends.sim.rod import RodDiscretization
+from leobt.geometry.pose import Pose4
+from leobt.motion.limits import MotionLimits
+from leobt.motion.trajectory import Trajectory
+from leobt.perception.frame import DepthFrame
+from leobt.scenario import Scenario
+
+START_TOLERANCE_M = 0.005
+"""How far a trajectory may start from where the arm is commanded to be."""
+
+COLORS = {Arm.LEFT: (0.85, 0.2, 0.2, 1), Arm.RIGHT: (0.2, 0.3, 0.85, 1)}
+
+
+def _mm(point) -> str:
+    return "[" + ", ".join(f"{v * 1e3:.0f}" for v in point) + "] mm"
+
+
+@dataclass
+class _ArmState:
+    """What one arm is doing: its gripper, its last command and the trajectory it follows."""
+
+    gripper: Gripper
+    commanded: np.ndarray
+    status: CommandStatus = CommandStatus(CommandState.IDLE)
+    trajectory: Trajectory | None = None
+    trajectory_start_s: float = 0.0
+    reports: bool = False  # the running trajectory's end decides the status (not after a halt)
+    gripper_action: str | None = None  # "close" or "open"
+    gripper_start_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class CameraTruth:
+    """What the last frame really showed: the object's pixels and its true centre line."""
+
+    object_mask: np.ndarray
+    centreline: np.ndarray
+
+
+class PyBulletBackend:
+    """The paper's cell in PyBullet: table, box, two grippers (floating or on UR3s), a LEO, a camera."""
+
+    name = "pybullet"
+    capabilities = frozenset(Capability)
+
+    def __init__(self, scenario: Scenario, *, gui: bool = False, **options: Any) -> None:
+        self.scenario = scenario
+        self.box = scenario.box
+        self.options = options_from_mapping(scenario.engine.get("pybullet"), options)
+        self.motion_limits = MotionLimits()
+        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        self._closed = False
+        self._time = 0.0
+        self._fault: Fault | None = None
+        self._rng = np.random.default_rng(scenario.seed)
+        self.rod = RodDiscretization(scenario.leo, segments=self.options.segments,
+                                     inertia_scale=self.options.inertia_scale)
+        period = 1.0 / self.options.control_hz
+        self.substeps = max(1, math.ceil(period / min(self.options.dt, self.rod.stable_step_s) - 1e-9))
+        self.dt = period / self.substeps
+        self.control_period_s = period
+        c = self.client
+        p.setGravity(0.0, 0.0, -9.81, physicsClientId=c)
+        p.setTimeStep(self.dt, physicsClientId=c)
+        p.setPhysicsEngineParameter(numSolverIterations=self.options.solver_iterations, physicsClientId=c)
+        self.table = build_table(c, scenario, self.options.friction)
+        self.walls, self.wall_bodies = build_walls(c, scenario, self.options.friction)
+        self.guard_limits = guards.GuardLimits()
+        self.geometry = GripperGeometry.for_width(scenario.leo.width_m)
+        self._arms = {
+            spec.arm: _ArmState(Gripper(c, self.geometry, spec.home, COLORS[spec.arm]), spec.home.as_array())
+            for spec in scenario.arm_specs()
+        }
+        if scenario.object_model != "rod":
+            raise PyBulletOptionError(f"object model {scenario.object_model!r} is not available in this build")
+        from leobt.backends.pybullet.chain import RodChain
+
+        nodes = self.rod.nodes_from_centreline(scenario.start_centreline(200))
+        self.object = RodChain(c, self.rod, nodes, linear_damping=self.options.linear_damping,
+                               angular_damping=self.rod.angular_damping(self.options.angular_damping),
+                               friction=self.options.friction)
+        self.camera = Camera(c, scenario.camera)
+        self._last_render: Render | None = None
+
+    # -- commands -----------------------------------------------------------------------------
+
+    def start_motion(self, arm: Arm, trajectory: Trajectory) -> None:
+        state = self._arms[arm]
+        if self._refuse_if_faulted(state):
+            return
+        start = np.asarray(trajectory.sample(0.0).position)
+        gap = float(np.linalg.norm(start[:3] - state.commanded[:3]))
+        if gap > START_TOLERANCE_M:
+            state.status = CommandStatus(
+                CommandState.FAILED,
+                f"{arm.value} trajectory starts at {_mm(start[:3])}, {gap * 1e3:.0f} mm from where the "
+                f"{arm.value} gripper is ({_mm(state.commanded[:3])})",
+            )
+            return
+        state.trajectory, state.trajectory_start_s, state.reports = trajectory, self._time, True
+        state.status = CommandStatus(CommandState.RUNNING)
+
+    def start_gripper(self, arm: Arm, close: bool) -> None:
+        state = self._arms[arm]
+        if self._refuse_if_faulted(state):
+            return
+        gripper = state.gripper
+        state.gripper_action, state.gripper_start_s = ("close" if close else "open"), self._time
+        state.status = CommandStatus(CommandState.RUNNING)
+        if close:
+            found = self._enclosed(gripper)
+            gripper.set_fingers(self.scenario.leo.width_m if found.size else 0.0)
+        else:
+            gripper.set_fingers(self.geometry.jaws.opening_m)
+
+    def command_status(self, arm: Arm) -> CommandStatus:
+        return self._arms[arm].status
+
+    def halt(self, arm: Arm) -> None:
+        state = self._arms[arm]
+        if state.status.state is not CommandState.RUNNING:
+            return
+        if state.trajectory is not None:
+            elapsed = self._time - state.trajectory_start_s
+            if elapsed < state.trajectory.duration:
+                state.trajectory = state.trajectory.stopping(elapsed, self.motion_limits)
+                state.trajectory_start_s = self._time
+        if state.gripper_action is not None:
+            state.gripper.set_fingers(state.gripper.finger_gap())
+            state.gripper_action = None
+        state.reports = False
+        state.status = CommandStatus(CommandState.FAILED, f"{arm.value} arm halted at t = {self._time:.3f} s")
+
+    # -- state --------------------------------------------------------------------------------
+
+    def pose(self, arm: Arm) -> Pose4:
+        return self._arms[arm].gripper.pose()
+
+    def home_pose(self, arm: Arm) -> Pose4:
+        return self.scenario.arm_spec(arm).home
+
+    def base_xy(self, arm: Arm) -> np.ndarray:
+        return np.array(self.scenario.arm_spec(arm).base_m[:2])
+
+    def gripper_closed(self, arm: Arm) -> bool:
+        return self._arms[arm].gripper.closed
+
+    def holding(self, arm: Arm) -> bool:
+        state = self._arms[arm]
+        return state.gripper.grasp is not None and state.gripper_action != "open"
+
+    def time(self) -> float:
+        return self._time
+
+    def fault(self) -> Fault | None:
+        return self._fault
+
+    def true_centreline(self) -> np.ndarray:
+        """(n+1, 3) the object's centre line now, box frame, from its first end."""
+        return self.object.centreline()
+
+    # -- camera -------------------------------------------------------------------------------
+
+    def capture(self) -> DepthFrame:
+        render = self.camera.render()
+        self._last_render = render
+        spec = self.scenario.camera
+        depth = noisy_depth(render.depth_m, self._rng, spec.noise_m, spec.dropout)
+        return DepthFrame(depth, self.camera.K, self.camera.T_box_camera, render.rgb, self._time)
+
+    def camera_truth(self) -> CameraTruth:
+        """The ground truth of the last captured frame: the object's mask and centre line."""
+        if self._last_render is None:
+            self.capture()
+        return CameraTruth(self._last_render.body_ids == self.object.body, self.true_centreline())
+
+    def save_frame(self, path: str | Path) -> DepthFrame:
+        """Capture a frame and write it as the ``.npz`` that ``leobt perceive`` reads."""
+        frame = self.capture()
+        frame.save_npz(path)
+        return frame
+
+    # -- stepping -----------------------------------------------------------------------------
+
+    def step(self) -> None:
+        if self._closed:
+            raise RuntimeError("the PyBullet backend is closed")
+        if self._fault is not None:
+            self._time += self.control_period_s
+            return
+        for _ in range(self.substeps):
+            for state in self._arms.values():
+                if state.trajectory is not None:
+                    sample = state.trajectory.sample(self._time + self.dt - state.trajectory_start_s)
+                    state.commanded = np.asarray(sample.position)
+                    state.gripper.move_to(state.commanded)
+                if state.gripper_action == "open" and state.gripper.grasp is not None:
+                    state.gripper.loosen(1.0 - (self._time + self.dt - state.gripper_start_s) / RELEASE_RAMP_S)
+            self.object.apply_springs()
+            p.stepSimulation(physicsClientId=self.client)
+            self._time += self.dt
+        for arm, state in self._arms.items():
+            self._advance(arm, state)
+        message = self._check_guards()
+        if message is not None:
+            self._fault = Fault(message, self._time)
+            for state in self._arms.values():
+                if state.status.state is CommandState.RUNNING:
+                    state.status = CommandStatus(CommandState.FAILED, str(self._fault))
+                state.trajectory, state.gripper_action = None, None
+
+    def _advance(self, arm: Arm, state: _ArmState) -> None:
+        """Finish the commands whose time is up."""
+        if state.trajectory is not None and self._time - state.trajectory_start_s >= state.trajectory.duration - 1e-9:
+            state.trajectory = None
+            if state.reports:
+                state.status = CommandStatus(CommandState.SUCCEEDED)
+        action = state.gripper_action
+        elapsed = self._time - state.gripper_start_s
+        if action == "close" and elapsed >= CLOSING_TIME_S - 1e-9:
+            state.gripper_action, state.gripper.closed = None, True
+            if state.gripper.grasp is not None:
+                state.status = CommandStatus(CommandState.SUCCEEDED)
+                return
+            found = self._enclosed(state.gripper)
+            if found.size == 0:
+                state.status = CommandStatus(CommandState.FAILED, f"{arm.value} gripper closed on nothing at {_mm(state.gripper.pose().position)}")
+                return
+            state.gripper.attach(self.object.body, self.object.segment_links[int(found[0])])
+            state.gripper.grasped_segment = int(found[0])
+            state.status = CommandStatus(CommandState.SUCCEEDED)
+        elif action == "open" and elapsed >= max(CLOSING_TIME_S, RELEASE_RAMP_S) - 1e-9:
+            state.gripper.loosen(0.0)
+            state.gripper_action, state.gripper.closed = None, False
+            state.status = CommandStatus(CommandState.SUCCEEDED)
+
+    def _enclosed(self, gripper: Gripper) -> np.ndarray:
+        return enclosed_segments(self.geometry.jaws, gripper.pose(), self.object.centreline())
+
+    def _refuse_if_faulted(self, state: _ArmState) -> bool:
+        if self._fault is not None:
+            state.status = CommandStatus(CommandState.FAILED, str(self._fault))
+            return True
+        return False
+
+    def _check_guards(self) -> str | None:
+        centres, axes, linear, angular = self.object.segment_states()
+        nodes = self.object.centreline()
+        radius = self.rod.radius_m
+        message = (
+            guards.check_finite(nodes, linear, angular)
+            or guards.check_speed(linear, self.guard_limits, angular)
+            or guards.check_table(nodes, radius, self.scenario.table, self.guard_limits)
+            or guards.check_walls(nodes, radius, self.walls, self.guard_limits)
+        )
+        return message or self._check_collisions()
+
+    def _check_collisions(self) -> str | None:
+        """An arm (its gripper) touching the table, a wall or the other arm."""
+        obstacles = {self.table: "the table", **{body: f"the box's {slab.name}" for body, slab in zip(self.wall_bodies, self.walls)}}
+        arms = list(self._arms.items())
+        for arm, state in arms:
+            others = {**obstacles, **{s.gripper.body: f"the {a.value} gripper" for a, s in arms if a is not arm}}
+            for body, what in others.items():
+                for contact in p.getContactPoints(state.gripper.body, body, physicsClientId=self.client):
+                    if contact[8] < -0.001:
+                        return f"the {arm.value} gripper collided with {what} at {_mm(contact[5])}"
+        return None
+
+    def close(self) -> None:
+        if not self._closed:
+            p.disconnect(physicsClientId=self.client)
+            self._closed = True
