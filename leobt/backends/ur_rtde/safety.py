@@ -13,12 +13,15 @@ import math
 import numpy as np
 
 from leobt.backends.ur_rtde.calibration import SafetyConfig
+from leobt.errors import LeobtError
 from leobt.geometry.pose import Pose4, wrap_angle
 from leobt.motion import MotionError, TrajectorySamples
-from leobt.errors import LeobtError
 
 _CAP_TOLERANCE = 1e-6
 """Relative slack on the caps, for the rounding of ruckig's own limit-exact profiles."""
+
+START_ANGLE_TOLERANCE_RAD = math.radians(2.0)
+"""How far (rad) a motion's first θ may be from the arm's measured θ."""
 
 
 class SafetyViolation(LeobtError):
@@ -64,7 +67,7 @@ def check_start(start: np.ndarray, measured: Pose4, safety: SafetyConfig) -> Non
             f"the trajectory starts {gap * 1e3:.1f} mm from the arm's measured pose {measured} "
             f"(tolerance {safety.start_tolerance_m * 1e3:.1f} mm)"
         )
-    if turn > math.radians(2.0):
+    if turn > START_ANGLE_TOLERANCE_RAD:
         raise SafetyViolation(
             f"the trajectory starts {math.degrees(turn):.1f}° away from the arm's measured θ {math.degrees(measured.theta):.1f}°"
         )
