@@ -39,7 +39,8 @@ class HybridModel:
         if not perception.ok:
             raise ValueError(f"cannot build a hybrid model from a failed perception: {perception.reason}")
         skeleton = perception.skeleton
-        s = split_index(template.length_to_end, perception.outside_length_m)
+        # No skeleton outside: everything is packed (split_index would leave p*_M unpacked, e_out NaN).
+        s = split_index(template.length_to_end, perception.outside_length_m) if len(skeleton) >= 2 else template.count
         if len(skeleton) >= 2:
             corresponding = correspondences(template.length_to_end, skeleton)
         else:
