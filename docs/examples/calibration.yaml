@@ -31,8 +31,8 @@ safety:                    # checked before any command is sent
   workspace_mm: {lower: [-580, -450, 0], upper: [580, 450, 500]}
   max_speed_mm_s: 250
   max_acceleration_mm_s2: 1000
-  max_angular_speed_deg_s: 90
-  max_angular_acceleration_deg_s2: 180
+  max_angular_speed_deg_s: 85          # within the simulators' 1.5 rad/s, so a dry-run twin accepts the plans
+  max_angular_acceleration_deg_s2: 170
   stop_deceleration_mm_s2: 2000
   start_tolerance_mm: 5
   max_tilt_deg: 5

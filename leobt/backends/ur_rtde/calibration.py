@@ -92,8 +92,8 @@ class SafetyConfig:
     workspace: Workspace
     max_speed_m_s: float = 0.25
     max_acceleration_m_s2: float = 1.0
-    max_angular_speed_rad_s: float = math.radians(90.0)
-    max_angular_acceleration_rad_s2: float = math.radians(180.0)
+    max_angular_speed_rad_s: float = math.radians(85.0)
+    max_angular_acceleration_rad_s2: float = math.radians(170.0)
     stop_deceleration_m_s2: float = 2.0
     start_tolerance_m: float = 0.005
     max_tilt_rad: float = math.radians(5.0)
@@ -284,8 +284,8 @@ def _safety(reader: _Reader) -> SafetyConfig:
         workspace=workspace,
         max_speed_m_s=reader.positive("max_speed_mm_s", 250.0) / 1e3,
         max_acceleration_m_s2=reader.positive("max_acceleration_mm_s2", 1000.0) / 1e3,
-        max_angular_speed_rad_s=math.radians(reader.positive("max_angular_speed_deg_s", 90.0)),
-        max_angular_acceleration_rad_s2=math.radians(reader.positive("max_angular_acceleration_deg_s2", 180.0)),
+        max_angular_speed_rad_s=math.radians(reader.positive("max_angular_speed_deg_s", 85.0)),
+        max_angular_acceleration_rad_s2=math.radians(reader.positive("max_angular_acceleration_deg_s2", 170.0)),
         stop_deceleration_m_s2=reader.positive("stop_deceleration_mm_s2", 2000.0) / 1e3,
         start_tolerance_m=reader.positive("start_tolerance_mm", 5.0) / 1e3,
         max_tilt_rad=math.radians(reader.positive("max_tilt_deg", 5.0)),

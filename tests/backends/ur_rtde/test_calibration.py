@@ -35,7 +35,7 @@ def test_planning_limits_keep_a_diagonal_motion_within_the_speed_and_acceleratio
     limits = cell.safety.motion_limits()
     assert np.linalg.norm(limits.velocity[:3]) == pytest.approx(cell.safety.max_speed_m_s)
     assert np.linalg.norm(limits.acceleration[:3]) == pytest.approx(cell.safety.max_acceleration_m_s2)
-    assert limits.velocity[3] == pytest.approx(math.radians(90.0))
+    assert limits.velocity[3] == pytest.approx(math.radians(85.0))
 
 
 @pytest.mark.parametrize(
