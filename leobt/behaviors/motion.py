@@ -64,8 +64,7 @@ class Hover(EndEffectorMotion):
     PRIMITIVE = "hover"
     KEYS: ClassVar[Mapping[str, Access]] = {
         **EndEffectorMotion.KEYS,
-        "/perception": Access.READ,
-        "/template": Access.READ,
+        "/model": Access.READ,
     }
 
     def __init__(
@@ -77,10 +76,10 @@ class Hover(EndEffectorMotion):
 
     def curve(self) -> tuple[np.ndarray, int]:
         """The curve to follow and the index of the reference point on it."""
-        refs = self.read("/refs")
+        refs, model = self.read("/refs"), self.read("/model")
         if self.target == "grasp":
-            return skeleton_with_point(self.read("/perception").skeleton, refs.grasping.position)
-        return self.read("/template").points, refs.k if self.target == "place" else refs.f
+            return skeleton_with_point(model.skeleton, refs.grasping.position)
+        return model.template.points, refs.k if self.target == "place" else refs.f
 
     def plan(self, arm: Arm, current: Pose4) -> Trajectory:
         curve, index = self.curve()

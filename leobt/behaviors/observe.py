@@ -1,8 +1,9 @@
 """The hybrid geometric model's steps: the offline template P*, and each cycle's observation.
 
 Observe is the paper's visual feedback at the beginning of every loop: a top-view frame, P
-and P^O from perception, then the shape difference e (e_in, e_out) against the template,
-appended to the history (the paper computes e only then: arms moving occlude the view).
+and P^O from perception, the hybrid model with the template (the split s, the
+correspondences, the shape difference e), and e appended to the history (the paper computes
+e only then: arms moving occlude the view).
 """
 
 from __future__ import annotations
@@ -14,8 +15,6 @@ from py_trees.common import Access, Status
 
 from leobt.behaviors.base import Leaf
 from leobt.errors import LeobtError
-from leobt.geometry.correspondence import correspondences, split_index
-from leobt.geometry.shape_difference import shape_difference
 from leobt.geometry.template import spiral_template
 
 
@@ -47,17 +46,19 @@ class BuildTemplate(Leaf):
 
 
 class Observe(Leaf):
-    """Capture → perceive → /perception, and e against /template appended to /history."""
+    """Capture → perceive → /perception → the hybrid model /model, and its e appended to /history."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {
         "/template": Access.READ,
         "/perception": Access.WRITE,
+        "/model": Access.WRITE,
         "/history": Access.WRITE,
     }
 
     def update(self) -> Status:
         # Imported here: perception loads open3d (~1 s), which loading or drawing a tree never needs.
         from leobt.perception.config import PerceptionConfig
+        from leobt.perception.hybrid_model import HybridModel
         from leobt.perception.pipeline import perceive
 
         assert self.context is not None
@@ -70,15 +71,15 @@ class Observe(Leaf):
         perception = perceive(frame, self.context.backend.box, config)
         if not perception.ok:
             return self.fail(f"perception: {perception.reason}")
-        s = split_index(template.length_to_end, perception.outside_length_m)
-        corresponding = correspondences(template.length_to_end, perception.skeleton) if s < template.count else template.points
-        difference = shape_difference(perception.inside_points, template.points, s, corresponding)
+        model = HybridModel.build(perception, template)
+        difference = model.difference
         history = list(self.read_optional("/history", []))
         history.append(difference)
         self.write("/perception", perception)
+        self.write("/model", model)
         self.write("/history", history)
         message = (
-            f"{perception.outside_length_m * 1e3:.0f} mm outside ({perception.method or 'none'}), s = {s}/{template.count}, "
+            f"{perception.outside_length_m * 1e3:.0f} mm outside ({perception.method or 'none'}), s = {model.s}/{template.count}, "
             f"e = {difference.e * 1e3:.1f} mm (e_in {difference.e_in * 1e3:.1f}, e_out {difference.e_out * 1e3:.1f})"
         )
         self.context.emit(self.name, message)

@@ -9,16 +9,14 @@ from py_trees.common import Access, Status
 
 from leobt.behaviors.base import Leaf
 from leobt.errors import LeobtError
-from leobt.geometry.correspondence import split_index
 from leobt.geometry.reference_points import ReferenceParameters, reference_points
 
 
 class PlanReferences(Leaf):
-    """/refs from /template, the latest /perception (s and P^O) and the /active arm."""
+    """/refs from the hybrid /model (P*, its split s and P^O) and the /active arm."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {
-        "/template": Access.READ,
-        "/perception": Access.READ,
+        "/model": Access.READ,
         "/active": Access.READ,
         "/refs": Access.WRITE,
     }
@@ -37,9 +35,8 @@ class PlanReferences(Leaf):
 
     def update(self) -> Status:
         try:
-            template, perception, active = self.read("/template"), self.read("/perception"), self.read("/active")
-            s = split_index(template.length_to_end, perception.outside_length_m)
-            refs = reference_points(template, s, perception.skeleton, active, self.parameters)
+            model, active = self.read("/model"), self.read("/active")
+            refs = reference_points(model.template, model.s, model.skeleton, active, self.parameters)
         except (LeobtError, ValueError) as error:
             return self.fail(f"reference points: {error}")
         self.write("/refs", refs)

@@ -1,0 +1,119 @@
+"""The paper's four high-level behaviors and the whole pack loop, ticked against the
+ScriptedBackend: the movements come in the paper's order (section "High-Level Behaviors")."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from py_trees.blackboard import Blackboard
+from scripted_backend import ScriptedBackend
+from ticking import run_until_done, tree_from_yaml
+
+from leobt.arms import Arm
+from leobt.geometry.reference_points import reference_points
+from leobt.geometry.template import spiral_template
+from leobt.perception.hybrid_model import HybridModel
+from leobt.perception.pipeline import Perception
+from leobt.perception.synthetic import Rod, drape_over_rim, render
+
+TREES = Path(__file__).resolve().parents[2] / "trees"
+L, R = Arm.LEFT, Arm.RIGHT
+
+
+def gripper(arm: Arm, action: str) -> tuple:
+    return ("start_gripper", arm, action)
+
+
+def motion(arm: Arm) -> tuple:
+    return ("start_motion", arm, "")
+
+
+GRASP = [gripper(L, "open"), motion(L), gripper(L, "open"), motion(L), gripper(L, "close"), motion(L)]
+PLACE = [gripper(L, "close"), motion(L), gripper(L, "close"), motion(L)]
+RELEASE = [gripper(R, "close"), motion(R), gripper(R, "close"), motion(R), gripper(L, "open"), motion(L)]
+CHANGE = [gripper(L, "close"), motion(L), gripper(R, "close"), motion(R), gripper(R, "open"), motion(R)]
+
+
+@pytest.fixture
+def planned(scenario):
+    """Observed: a straight rod beside the box; planned for Left as the active arm."""
+    template = spiral_template(scenario.box, scenario.leo)
+    skeleton = scenario.start_centreline(60)
+    refs = reference_points(template, 0, skeleton, L)
+    perception = Perception(True, "", skeleton=skeleton, outside_points=skeleton)
+    for key, value in {
+        "/template": template, "/perception": perception, "/model": HybridModel.build(perception, template),
+        "/refs": refs, "/active": L, "/assistant": R,
+    }.items():
+        Blackboard.set(key, value)
+    return refs
+
+
+def cycle_tree(*files: str) -> str:
+    children = "".join(f"      - subtree: {{file: {TREES / name}}}\n" for name in files)
+    return f"root:\n  sequence:\n    name: cycle\n    children:\n{children}"
+
+
+def test_grasp_place_release_are_the_papers_movements_in_order(scenario, tmp_path, planned):
+    backend = ScriptedBackend(scenario)
+    tree = tree_from_yaml(cycle_tree("grasp.yaml", "place.yaml", "release.yaml"), tmp_path, backend)
+    history = run_until_done(tree, backend)
+    assert history[-1]["cycle"] == "SUCCESS"
+    assert backend.calls == GRASP + PLACE + RELEASE
+    # Left placed the object at p^L and left to z(t0); Right presses at p^F, on the centre line z*
+    left, right = backend.pose(L), backend.pose(R)
+    assert (left.x, left.y, left.z) == pytest.approx((planned.placing.x, planned.placing.y, backend.home_pose(L).z))
+    assert right.as_array()[:3] == pytest.approx(planned.fixing.position)
+    assert backend.gripper_closed(R) and not backend.gripper_closed(L)
+
+
+def test_grasp_ends_holding_the_object_at_the_initial_height(scenario, tmp_path, planned):
+    backend = ScriptedBackend(scenario)
+    history = run_until_done(tree_from_yaml(cycle_tree("grasp.yaml"), tmp_path, backend), backend)
+    # hover, approach, leave: each RUNNING for a while, then SUCCESS, one after the other
+    order = [next(k for k, h in enumerate(history) if h[f"cycle/grasp/{name}"] == "SUCCESS") for name in ("hover-grasp", "approach-grasp", "leave")]
+    assert order == sorted(order) and len(set(order)) == 3
+    pose = backend.pose(L)
+    assert (pose.x, pose.y) == pytest.approx((planned.grasping.x, planned.grasping.y), abs=1e-6)
+    assert pose.z == pytest.approx(backend.home_pose(L).z)
+    assert backend.gripper_closed(L)
+
+
+def test_change_fixes_with_the_active_arm_resets_the_assistant_and_swaps_roles(scenario, tmp_path, planned):
+    backend = ScriptedBackend(scenario)
+    run_until_done(tree_from_yaml(cycle_tree("change.yaml"), tmp_path, backend), backend)
+    assert backend.calls == CHANGE
+    assert (Blackboard.get("/active"), Blackboard.get("/assistant")) == (R, L)
+    assert backend.pose(R).as_array() == pytest.approx(backend.home_pose(R).as_array())
+    assert backend.pose(L).z == pytest.approx(planned.placing.z + 0.012)  # Fix: z* + Δf
+
+
+def frames(scenario) -> list:
+    """Top views of: the rod straight beside the box; half packed along the Spiral, the rest
+    leaving over the +x wall towards the Right arm; fully packed along the Spiral (e = e*)."""
+    template = spiral_template(scenario.box, scenario.leo)
+    camera, section, d = scenario.camera, scenario.leo.section, scenario.leo.width_m
+    half = template.points[template.arclength <= 0.5]
+    tail = np.column_stack([np.linspace(half[-1, 0], 0.5, 40), np.full(40, half[-1, 1])])
+    leaving = drape_over_rim(np.vstack([half[:, :2], tail[1:]]), scenario.box, d)
+    rods = [scenario.start_centreline(100), leaving, template.points]
+    shape = (camera.height, camera.width)
+    return [render(camera.K, camera.T_box_camera, shape, [Rod(r, section)], box=scenario.box, seed=k) for k, r in enumerate(rods)]
+
+
+def test_pack_loops_the_four_behaviors_until_nothing_is_outside_and_e_converges(scenario, tmp_path):
+    backend = ScriptedBackend(scenario, frames=frames(scenario))
+    tree = tree_from_yaml(f"root:\n  subtree: {{file: {TREES / 'pack.yaml'}}}\n", tmp_path, backend)
+    history = run_until_done(tree, backend)
+    assert history[-1]["pack"] == "SUCCESS", tree.root.tip().feedback_message
+    calls = [call for call in backend.calls if call[0] != "capture"]
+    # cycle 1 by Left; then Right is nearer to what is left: change; cycle 2 by Right
+    swapped = [(name, {L: R, R: L}.get(arm, arm), detail) for name, arm, detail in GRASP + PLACE + RELEASE]
+    assert calls == GRASP + PLACE + RELEASE + CHANGE + swapped
+    assert backend.captures == 3
+    assert Blackboard.get("/cycle") == 2
+    history_e = Blackboard.get("/history")
+    assert [round(d.s / d.m, 1) for d in history_e][0] == 0.0 and history_e[-1].s == history_e[-1].m
+    assert abs(history_e[-1].e - scenario.leo.width_m / 2) <= 0.25 * scenario.leo.width_m / 2

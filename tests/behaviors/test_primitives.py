@@ -1,0 +1,178 @@
+"""The primitives and the movement m(R, G, A), ticked against the ScriptedBackend.
+
+Each motion is RUNNING exactly as many ticks as its trajectory needs control periods, then
+SUCCESS (the paper's transition function T); a preempted motion halts its arm.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from py_trees.blackboard import Blackboard
+from py_trees.common import Status
+from scripted_backend import Outcome, ScriptedBackend
+from ticking import run_ticks, run_until_done, tree_from_yaml
+
+from leobt.arms import Arm
+from leobt.geometry.pose import Pose4
+from leobt.geometry.reference_points import reference_points
+from leobt.geometry.template import spiral_template
+from leobt.perception.hybrid_model import HybridModel
+from leobt.perception.pipeline import Perception
+
+R, S, F, I = "RUNNING", "SUCCESS", "FAILURE", "INVALID"
+
+
+def motion_steps(backend: ScriptedBackend, arm: Arm) -> int:
+    """Control periods the arm's last trajectory lasts."""
+    return math.ceil(backend.commands[arm].trajectory.duration / backend.control_period_s - 1e-9)
+
+
+def test_movement_runs_gripper_then_motion_tick_by_tick(scenario, tmp_path):
+    backend = ScriptedBackend(scenario)
+    home = backend.home_pose(Arm.LEFT)
+    backend.poses[Arm.LEFT] = home.with_z(0.05)
+    tree = tree_from_yaml("root:\n  movement: {arm: left, gripper: close, primitive: leave}\n", tmp_path, backend)
+    history = run_until_done(tree, backend)
+    steps = motion_steps(backend, Arm.LEFT)
+    # gripper: 2 steps; then the motion: `steps` ticks RUNNING and SUCCESS on the next one.
+    assert [h["leave/close"] for h in history] == [R, R] + [S] * (steps + 1)
+    assert [h["leave/leave"] for h in history] == [I, I] + [R] * steps + [S]
+    assert [h["leave"] for h in history] == [R] * (steps + 2) + [S]
+    assert backend.pose(Arm.LEFT).z == pytest.approx(home.z)
+    assert backend.gripper_closed(Arm.LEFT)
+    # a jerk-limited vertical move cannot be faster than at full speed all the way
+    climb = home.z - 0.05
+    assert backend.commands[Arm.LEFT].trajectory.duration > climb / backend.motion_limits.velocity[2]
+    assert [call[0] for call in backend.calls] == ["start_gripper", "start_motion"]
+
+
+def test_scripted_fault_is_a_failure_with_its_reason(scenario, tmp_path):
+    backend = ScriptedBackend(scenario)
+    backend.poses[Arm.RIGHT] = backend.home_pose(Arm.RIGHT).with_z(0.05)
+    backend.then(Arm.RIGHT, Outcome(steps=3, fail="protective stop"))
+    tree = tree_from_yaml("root:\n  movement: {arm: right, gripper: keep, primitive: leave}\n", tmp_path, backend)
+    history = run_until_done(tree, backend)
+    assert [h["leave/leave"] for h in history] == [R, R, R, F]
+    motion = tree.root.children[0]
+    assert motion.feedback_message == "right: protective stop"
+
+
+def test_timeout_on_the_backend_clock_halts_the_running_motion(scenario, tmp_path):
+    backend = ScriptedBackend(scenario)
+    start = backend.home_pose(Arm.LEFT).with_z(0.02)
+    backend.poses[Arm.LEFT] = start
+    text = "root:\n  timeout:\n    seconds: 0.35\n    child: {leave: {arm: left}}\n"
+    tree = tree_from_yaml(text, tmp_path, backend)
+    history = run_ticks(tree, backend, 5)
+    # ticks at t = 0, 0.1, 0.2, 0.3 run; at t = 0.4 ≥ 0.35 the timeout fails and halts
+    assert [h["timeout"] for h in history] == [R, R, R, R, F]
+    assert [h["timeout/leave"] for h in history] == [R, R, R, R, I]
+    assert backend.calls[-1] == ("halt", Arm.LEFT, "")
+    assert start.z < backend.pose(Arm.LEFT).z < backend.home_pose(Arm.LEFT).z
+
+
+def test_a_higher_priority_condition_preempts_and_halts_the_motion(scenario, tmp_path):
+    backend = ScriptedBackend(scenario)
+    backend.poses[Arm.LEFT] = backend.home_pose(Arm.LEFT).with_z(0.02)
+    Blackboard.set("/perception", Perception(True, "", skeleton=np.array([[0.3, -0.2, 0.019], [0.6, -0.2, 0.019]])))
+    text = """
+root:
+  selector:
+    name: guard
+    memory: false
+    children:
+      - nothing_outside_box
+      - leave: {arm: left}
+"""
+    tree = tree_from_yaml(text, tmp_path, backend)
+    history = run_ticks(tree, backend, 2)
+    assert [h["guard/leave"] for h in history] == [R, R]
+    Blackboard.set("/perception", Perception(True, ""))  # now nothing is outside the box
+    history = run_ticks(tree, backend, 1)
+    assert history[0]["guard"] == S
+    assert history[0]["guard/leave"] == I
+    assert [call[0] for call in backend.calls] == ["start_motion", "halt"]
+
+
+def test_stopping_the_tree_halts_the_running_arm(scenario, tmp_path):
+    """What a runner does on Ctrl-C: stop the root with INVALID; no arm may keep moving."""
+    backend = ScriptedBackend(scenario)
+    backend.poses[Arm.RIGHT] = backend.home_pose(Arm.RIGHT).with_z(0.02)
+    tree = tree_from_yaml("root:\n  movement: {arm: right, gripper: keep, primitive: leave}\n", tmp_path, backend)
+    run_ticks(tree, backend, 2)
+    tree.root.stop(Status.INVALID)
+    assert backend.calls == [("start_motion", Arm.RIGHT, ""), ("halt", Arm.RIGHT, "")]
+    assert tree.root.status.name == I
+
+
+@pytest.fixture
+def planned(scenario):
+    """The blackboard after observing a straight rod beside the box and planning for Left."""
+    template = spiral_template(scenario.box, scenario.leo)
+    skeleton = scenario.start_centreline(60)
+    refs = reference_points(template, 0, skeleton, Arm.LEFT)
+    perception = Perception(True, "", skeleton=skeleton, outside_points=skeleton)
+    Blackboard.set("/template", template)
+    Blackboard.set("/perception", perception)
+    Blackboard.set("/model", HybridModel.build(perception, template))
+    Blackboard.set("/refs", refs)
+    Blackboard.set("/active", Arm.LEFT)
+    Blackboard.set("/assistant", Arm.RIGHT)
+    return refs
+
+
+@pytest.mark.parametrize(
+    ("node", "height"),
+    [("approach: {arm: active, target: place}", 0.0), ("fix: {arm: active, target: place, delta_f_m: 0.012}", 0.012)],
+)
+def test_approach_and_fix_go_down_to_the_reference_height_in_place(scenario, tmp_path, planned, node, height):
+    backend = ScriptedBackend(scenario)
+    start = Pose4(0.02, 0.01, 0.2, 0.3)
+    backend.poses[Arm.LEFT] = start
+    run_until_done(tree_from_yaml(f"root:\n  {node}\n", tmp_path, backend), backend)
+    end = backend.pose(Arm.LEFT)
+    assert (end.x, end.y, end.theta) == pytest.approx((start.x, start.y, start.theta))
+    assert end.z == pytest.approx(planned.placing.z + height)  # z* (+ Δf)
+
+
+def test_reset_goes_up_across_and_down_to_the_initial_pose(scenario, tmp_path, planned):
+    backend = ScriptedBackend(scenario)
+    backend.poses[Arm.RIGHT] = Pose4(-0.05, 0.03, 0.03, 0.0)  # low, inside the box
+    run_until_done(tree_from_yaml("root:\n  reset: {arm: right}\n", tmp_path, backend), backend)
+    home = backend.home_pose(Arm.RIGHT)
+    assert backend.pose(Arm.RIGHT).as_array() == pytest.approx(home.as_array())
+    path = backend.commands[Arm.RIGHT].trajectory.samples(100.0).position
+    over_wall = np.abs(path[:, 0]) >= scenario.box.length_m / 2 - 1e-3
+    assert path[over_wall, 2].min() > scenario.box.height_m  # never drags across the rim
+
+
+def test_hover_ends_delta_h_above_the_grasping_point(scenario, tmp_path, planned):
+    backend = ScriptedBackend(scenario)
+    text = "root:\n  hover: {arm: active, target: grasp, delta_h_m: 0.08}\n"
+    run_until_done(tree_from_yaml(text, tmp_path, backend), backend)
+    end = backend.pose(Arm.LEFT)
+    p_g = planned.grasping
+    assert (end.x, end.y) == pytest.approx((p_g.x, p_g.y), abs=1e-6)
+    assert end.z == pytest.approx(p_g.z + 0.08, abs=1e-6)
+
+
+def test_a_missing_input_fails_without_moving(scenario, tmp_path):
+    backend = ScriptedBackend(scenario)
+    tree = tree_from_yaml("root:\n  approach: {arm: left, target: grasp}\n", tmp_path, backend)
+    history = run_ticks(tree, backend, 1)
+    assert history[0]["approach-grasp"] == F
+    assert tree.root.feedback_message == "blackboard key /refs is not set"
+    assert backend.calls == []
+
+
+def test_an_impossible_plan_is_a_failure_naming_the_motion_error(scenario, tmp_path, planned):
+    backend = ScriptedBackend(scenario)
+    Blackboard.set("/refs", type(planned)(**{**planned.__dict__, "placing": Pose4(0.0, 0.0, float("nan"), 0.0)}))
+    tree = tree_from_yaml("root:\n  approach: {arm: active, target: place}\n", tmp_path, backend)
+    run_ticks(tree, backend, 1)
+    assert tree.root.status.name == F
+    assert "finite" in tree.root.feedback_message
+    assert backend.calls == []
