@@ -125,19 +125,19 @@ class PassThrough:
         count = len(speed)
         velocity = np.zeros((count, 4))
         acceleration = np.zeros((count, 4))
+        moving = np.flatnonzero(speed[1:-1] > 0) + 1
+        if len(moving) == 0:
+            return velocity, acceleration
         durations = self.durations(speed)
-        for i in range(1, count - 1):
-            if speed[i] <= 0:
-                continue
-            before, after = durations[i - 1], durations[i]
-            slope_in = (self.waypoints[i] - self.waypoints[i - 1]) / before
-            slope_out = (self.waypoints[i + 1] - self.waypoints[i]) / after
-            v = (self.waypoints[i + 1] - self.waypoints[i - 1]) / (before + after)
-            over = float(np.max(np.abs(v) / (SPEED_MARGIN * self.limits.max_velocity)))
-            scale = 1.0 / over if over > 1.0 else 1.0
-            velocity[i] = v * scale
-            accel = 2 * (slope_out - slope_in) / (before + after) * scale**2
-            acceleration[i] = admissible_acceleration(velocity[i], accel, self.limits)
+        before, after = durations[moving - 1, None], durations[moving, None]
+        slope_in = (self.waypoints[moving] - self.waypoints[moving - 1]) / before
+        slope_out = (self.waypoints[moving + 1] - self.waypoints[moving]) / after
+        v = (self.waypoints[moving + 1] - self.waypoints[moving - 1]) / (before + after)
+        over = np.max(np.abs(v) / (SPEED_MARGIN * self.limits.max_velocity), axis=1, keepdims=True)
+        scale = np.where(over > 1.0, 1.0 / over, 1.0)
+        velocity[moving] = v * scale
+        accel = 2 * (slope_out - slope_in) / (before + after) * scale**2
+        acceleration[moving] = admissible_acceleration(velocity[moving], accel, self.limits)
         return velocity, acceleration
 
     def durations(self, speed: np.ndarray) -> np.ndarray:
@@ -157,28 +157,29 @@ def change_distance(v_from: float, v_to: float, a_max: float, j_max: float) -> f
 
 
 def reachable_speed(v_from: float, length: float, a_max: float, j_max: float) -> float:
-    """The highest speed reachable from ``v_from`` over ``length`` (bisection on
-    ``change_distance``, which grows with the target speed)."""
+    """The highest speed reachable from ``v_from`` over ``length``: ``change_distance``
+    solved for the target speed in closed form. While the acceleration limit is not reached,
+    u = √Δv solves the cubic u³ + 2·v₀·u = L·√j (one real root, Cardano); beyond a²/j the
+    distance is a quadratic in Δv."""
     if length <= 0 or a_max <= 0 or j_max <= 0:
         return v_from
-    low, high = v_from, v_from + 1.0
-    while change_distance(v_from, high, a_max, j_max) < length:
-        high += high - v_from
-    for _ in range(30):
-        middle = 0.5 * (low + high)
-        if change_distance(v_from, middle, a_max, j_max) <= length:
-            low = middle
-        else:
-            high = middle
-    return low
+    q = 0.5 * length * math.sqrt(j_max)
+    root = math.sqrt(q * q + (2 * v_from / 3) ** 3)
+    change = (math.cbrt(q + root) + math.cbrt(q - root)) ** 2
+    if change > a_max**2 / j_max:
+        b = a_max / (2 * j_max) + v_from / a_max
+        c = v_from * a_max / j_max - length
+        change = a_max * (-b + math.sqrt(b * b - 2 * c / a_max))
+    return v_from + change
 
 
 def admissible_acceleration(velocity: np.ndarray, acceleration: np.ndarray, limits: MotionLimits) -> np.ndarray:
     """``acceleration`` scaled down (direction kept) until every axis satisfies
-    |a| ≤ min(a_max, √(2·j·(v_max − |v|))), so ruckig can start a segment from this state."""
+    |a| ≤ min(a_max, √(2·j·(v_max − |v|))), so ruckig can start a segment from this state;
+    (4,) states or (n, 4) rows of them."""
     v_max, a_max, j_max = limits.max_velocity, limits.max_acceleration, limits.max_jerk
     bound = SPEED_MARGIN * np.minimum(a_max, np.sqrt(2 * j_max * np.maximum(v_max - np.abs(velocity), 0.0)))
     magnitude = np.abs(acceleration)
     with np.errstate(divide="ignore", invalid="ignore"):
         ratios = np.where(magnitude > 1e-15, bound / magnitude, np.inf)
-    return acceleration * min(1.0, float(ratios.min()))
+    return acceleration * np.minimum(1.0, ratios.min(axis=-1, keepdims=True))

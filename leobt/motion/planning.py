@@ -20,9 +20,9 @@ from leobt.motion.angles import nearest_equivalent, unwrap_waypoints
 from leobt.motion.errors import MotionError
 from leobt.motion.limits import MotionLimits
 from leobt.motion.pass_through import PassThrough
-from leobt.motion.polyline import distance_to_pieces
-from leobt.motion.trajectory import DEVIATION_SAMPLE_STEP_S, Trajectory
-from leobt.motion.solver import SegmentSolver
+from leobt.motion.polyline import distances_to_pieces
+from leobt.motion.solver import SegmentSolver, StraightSegment
+from leobt.motion.trajectory import Trajectory
 from leobt.motion.workspace import Workspace
 
 DEFAULT_MAX_DEVIATION_M = 0.003
@@ -32,6 +32,10 @@ _MIN_PASS_SPEED = 1e-4
 """Below this speed (m/s) a pass-through waypoint becomes a stop."""
 
 _MAX_ROUNDS = 60
+
+DEVIATION_SAG_M = 5e-5
+"""How far (m) the motion may sag from the chord between two deviation samples: sets the
+sampling step, and is added to the sampled bound so the reported deviation is an upper bound."""
 
 
 def point_to_point(
@@ -97,6 +101,14 @@ def _chain(
     A segment also fails when it takes longer than the same segment from rest to rest: ruckig
     then had to go round a blocked interval (states it cannot join in the profile's time), and
     slower pass-through states join sooner. So no segment is slower than stopping would be.
+    The profile's duration is only asked as a minimum up to a lower bound of the rest-to-rest
+    time, so the minimum alone never makes a segment fail; the exact rest-to-rest time is
+    computed only for a segment that lasts longer than that bound.
+
+    A failing segment's end speeds are halved. A segment that fails again with its deviation
+    (or its excess over the rest-to-rest time) down by less than a quarter does not owe the
+    failure to its speeds, e.g. a long time-synchronised move from rest whose axes curve away
+    from the line: its ends are stopped at once.
     """
     count = len(path) - 1
     geometry = PassThrough(path, limits, bound)
@@ -104,36 +116,45 @@ def _chain(
     speed = geometry.speeds(cap)
     velocity, acceleration = geometry.states(speed)
     durations = geometry.durations(speed)
-    at_rest = np.zeros(4)
-    rest_duration = [
-        float(solver.between((path[k], at_rest, at_rest), (path[k + 1], at_rest, at_rest)).duration)
-        for k in range(count)
-    ]
+    rest_floor = _rest_duration_lower_bounds(path, limits)
+    rest_duration: dict[int, float] = {}
+    sag_accel = float(np.linalg.norm(limits.max_acceleration[:3]))
     segments: list[ruckig.Trajectory] = [None] * count  # type: ignore[list-item]
     deviation = np.zeros(count)
+    excess = np.zeros(count)  # how far past its bound (m) or its rest-to-rest time (s) a segment is
     dirty = set(range(count))
     tolerance = bound + 1e-9
     for _ in range(_MAX_ROUNDS):
         failing = []
         for k in sorted(dirty):
+            moving = speed[k] > 0 and speed[k + 1] > 0
             segments[k] = solver.between(
                 (path[k], velocity[k], acceleration[k]),
                 (path[k + 1], velocity[k + 1], acceleration[k + 1]),
-                durations[k] if speed[k] > 0 and speed[k + 1] > 0 else None,
+                min(durations[k], rest_floor[k]) if moving else None,
             )
-            deviation[k] = _segment_deviation(segments[k], path, k)
-            if deviation[k] > tolerance or segments[k].duration > rest_duration[k] + 1e-9:
-                failing.append(k)
+            deviation[k] = _segment_deviation(segments[k], path, k, sag_accel)
+            late = 0.0
+            if segments[k].duration > rest_floor[k] + 1e-9:
+                if k not in rest_duration:
+                    rest_duration[k] = solver.straight(path[k], path[k + 1]).duration
+                late = segments[k].duration - rest_duration[k]
+            if deviation[k] > tolerance or late > 1e-9:
+                previous = excess[k]
+                excess[k] = max(deviation[k] - bound, late)
+                failing.append((k, previous > 0 and excess[k] > 0.75 * previous))
+            else:
+                excess[k] = 0.0
         if not failing:
             return segments, float(deviation.max())
-        for k in failing:
+        for k, stubborn in failing:
             if speed[k] <= 0 and speed[k + 1] <= 0:
                 raise MotionError(
                     f"segment {k} from waypoint {k} to {k + 1} leaves the path by "
                     f"{deviation[k] * 1e3:.2f} mm even at rest at both ends (bound {bound * 1e3:.2f} mm)"
                 )
             for i in (k, k + 1):
-                cap[i] = 0.0 if speed[i] * 0.5 < _MIN_PASS_SPEED else speed[i] * 0.5
+                cap[i] = 0.0 if stubborn or speed[i] * 0.5 < _MIN_PASS_SPEED else speed[i] * 0.5
         speed = geometry.speeds(cap)
         durations = geometry.durations(speed)
         new_velocity, new_acceleration = geometry.states(speed)
@@ -143,16 +164,37 @@ def _chain(
     raise MotionError(f"the chaining could not keep the path within {bound * 1e3:.2f} mm after {_MAX_ROUNDS} rounds")
 
 
-def _segment_deviation(segment: ruckig.Trajectory, path: np.ndarray, k: int) -> float:
-    """Largest distance (m) of segment k's motion from its piece of the polyline and the two
-    neighbouring pieces (a pass-through corner may cut across from one to the next)."""
+def _rest_duration_lower_bounds(path: np.ndarray, limits: MotionLimits) -> np.ndarray:
+    """For each segment, a lower bound (s) of its rest-to-rest straight move: the move along
+    the line s ∈ [0, 1] takes at least 1/v, 2/√a (bang-bang acceleration) and (32/j)^(1/3)
+    (bang-bang jerk), with each limit the tightest axis's limit divided by its share of Δ."""
+    share = np.abs(np.diff(path, axis=0))
+    with np.errstate(divide="ignore"):
+        line = [np.min(np.where(share > 1e-12, limit / share, np.inf), axis=1) for limit in (limits.max_velocity, limits.max_acceleration, limits.max_jerk)]
+    velocity, acceleration, jerk = line
+    return np.maximum.reduce([1 / velocity, 2 / np.sqrt(acceleration), np.cbrt(32 / jerk)])
+
+
+def _segment_deviation(segment: ruckig.Trajectory | StraightSegment, path: np.ndarray, k: int, sag_accel: float) -> float:
+    """An upper bound (m) of segment k's distance from its piece of the polyline and the two
+    neighbouring pieces (a pass-through corner may cut across from one to the next).
+
+    The segment is sampled every h = √(8·sag/A), A the largest acceleration norm the limits
+    allow. Between two samples the motion is within A·h²/8 (the sag) of their chord, and each
+    piece's distance is convex along the chord, so on that interval the distance is at most
+    the smallest, over the pieces, of the larger of the two samples' distances, plus the sag.
+    A straight rest-to-rest segment lies on its own piece: 0.
+    """
     duration = float(segment.duration)
-    if duration <= 0:
+    if duration <= 0 or isinstance(segment, StraightSegment):
         return 0.0
-    steps = max(8, math.ceil(duration / DEVIATION_SAMPLE_STEP_S))
-    points = np.array([segment.at_time(t)[0][:3] for t in np.linspace(0.0, duration, steps + 1)[1:-1]])
+    steps = max(4, math.ceil(duration / math.sqrt(8 * DEVIATION_SAG_M / sag_accel)))
+    step = duration / steps
+    points = np.array([segment.at_time(t)[0][:3] for t in np.linspace(0.0, duration, steps + 1)])
     first, last = max(k - 1, 0), min(k + 2, len(path) - 1)
-    return float(distance_to_pieces(points, path[first:last, :3], path[first + 1 : last + 1, :3]).max())
+    distances = distances_to_pieces(points, path[first:last, :3], path[first + 1 : last + 1, :3])
+    interval = np.maximum(distances[:-1], distances[1:]).min(axis=1)
+    return float(interval.max()) + sag_accel * step**2 / 8
 
 
 def _pose(value: np.ndarray, what: str) -> np.ndarray:
