@@ -60,45 +60,65 @@ class PassThrough:
         v_max, a_max, j_max = limits.max_velocity, limits.max_acceleration, limits.max_jerk
         steps = np.diff(waypoints[:, :3], axis=0)
         self.lengths = np.linalg.norm(steps, axis=1)
-        turns = np.diff(waypoints[:, 3])
-        lateral = (max_deviation_m**2 * float(j_max[:3].min())) ** (1.0 / 3.0)
         self.base_speed = np.zeros(count)
-        self.tangent = np.zeros((count, 3))
-        self.theta_slope = np.zeros(count)  # dθ/ds
-        self.normal_accel = np.zeros((count, 3))  # centripetal acceleration per unit speed²
         self.reach = np.zeros(count)  # acceleration available along the tangent
         self.jerk_reach = np.zeros(count)  # jerk available along the tangent
-        for i in range(1, count - 1):
-            len_in, len_out = self.lengths[i - 1], self.lengths[i]
-            if len_in < 1e-9 or len_out < 1e-9:
-                continue
-            d_in, d_out = steps[i - 1] / len_in, steps[i] / len_out
-            turn = math.acos(min(1.0, max(-1.0, float(d_in @ d_out))))
-            if turn > _REVERSAL_RAD:
-                continue
-            t = d_in + d_out
-            t /= np.linalg.norm(t)
-            if turns[i - 1] * turns[i] > 0:
-                self.theta_slope[i] = (turns[i - 1] + turns[i]) / (len_in + len_out)
-            along = np.abs([*t, self.theta_slope[i]])  # d[x, y, z, θ]/ds
-            with np.errstate(divide="ignore"):
-                v_axis = float(np.min(np.where(along > 1e-12, v_max / along, np.inf)))
-                self.reach[i] = float(np.min(np.where(along > 1e-12, a_max / along, np.inf)))
-                self.jerk_reach[i] = float(np.min(np.where(along > 1e-12, j_max / along, np.inf)))
-            v_corner = lateral / math.sin(turn / 2) if turn > 1e-9 else math.inf
-            self.tangent[i] = t
-            chord = np.linalg.norm(waypoints[i + 1, :3] - waypoints[i - 1, :3])
-            bend = d_out - d_in
-            bend_norm = np.linalg.norm(bend)
-            v_curve = math.inf
-            curvature = 2 * math.sin(turn) / chord if chord > 1e-12 else 0.0
-            if bend_norm > 1e-12 and curvature > 1e-12:
-                self.normal_accel[i] = curvature * bend / bend_norm
-                v_curve = min(
-                    math.sqrt(CHANGE_MARGIN * a_max[:3].min() / curvature),
-                    (CHANGE_MARGIN * j_max[:3].min() / curvature**2) ** (1.0 / 3.0),
-                )
-            self.base_speed[i] = AXIS_SPEED_FRACTION * min(v_axis, v_corner, v_curve)
+        if count < 3:
+            return
+        len_in, len_out = self.lengths[:-1], self.lengths[1:]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            d_in, d_out = steps[:-1] / len_in[:, None], steps[1:] / len_out[:, None]
+            turn = np.arccos(np.clip(np.einsum("ij,ij->i", d_in, d_out), -1.0, 1.0))
+            passing = (len_in >= 1e-9) & (len_out >= 1e-9) & (turn <= _REVERSAL_RAD)
+            tangent = d_in + d_out
+            tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
+            turns = np.diff(waypoints[:, 3])
+            theta_slope = np.where(turns[:-1] * turns[1:] > 0, (turns[:-1] + turns[1:]) / (len_in + len_out), 0.0)
+            along = np.abs(np.column_stack([tangent, theta_slope]))  # d[x, y, z, θ]/ds
+            moving = along > 1e-12
+            v_axis = np.where(moving, v_max / along, np.inf).min(axis=1)
+            reach = np.where(moving, a_max / along, np.inf).min(axis=1)
+            jerk_reach = np.where(moving, j_max / along, np.inf).min(axis=1)
+            lateral = (max_deviation_m**2 * float(j_max[:3].min())) ** (1.0 / 3.0)
+            v_corner = np.where(turn > 1e-9, lateral / np.sin(turn / 2), np.inf)
+            chord = np.linalg.norm(waypoints[2:, :3] - waypoints[:-2, :3], axis=1)
+            curvature = np.where(chord > 1e-12, 2 * np.sin(turn) / chord, 0.0)
+            bent = (np.linalg.norm(d_out - d_in, axis=1) > 1e-12) & (curvature > 1e-12)
+            v_curve = np.where(
+                bent,
+                np.minimum(
+                    np.sqrt(CHANGE_MARGIN * a_max[:3].min() / curvature),
+                    np.cbrt(CHANGE_MARGIN * j_max[:3].min() / curvature**2),
+                ),
+                np.inf,
+            )
+        inner = slice(1, count - 1)
+        self.reach[inner] = np.where(passing, reach, 0.0)
+        self.jerk_reach[inner] = np.where(passing, jerk_reach, 0.0)
+        self.base_speed[inner] = np.where(passing, AXIS_SPEED_FRACTION * np.minimum.reduce([v_axis, v_corner, v_curve]), 0.0)
+        self.base_speed = np.minimum(self.base_speed, self._bend_speeds(waypoints, a_max, j_max))
+
+    def _bend_speeds(self, waypoints: np.ndarray, a_max: np.ndarray, j_max: np.ndarray) -> np.ndarray:
+        """Per-axis speed caps from how the path bends, θ included: with u_k the change of
+        [x, y, z, θ] per metre along segment k, waypoint i asks each axis for an acceleration
+        ṡ²·|D_i|, D_i = (u_i − u_{i−1}) / (mean length of its segments), and segment k for a
+        jerk ṡ³·|D_{k+1} − D_k| / L_k; both stay within CHANGE_MARGIN of the limits."""
+        count = len(waypoints)
+        caps = np.full(count, np.inf)
+        if count < 3:
+            return caps
+        lengths = np.where(self.lengths > 1e-12, self.lengths, np.inf)
+        slopes = np.diff(waypoints, axis=0) / lengths[:, None]  # u_k
+        mean = 0.5 * (lengths[:-1] + lengths[1:])
+        bend = np.zeros((count, 4))
+        bend[1:-1] = np.diff(slopes, axis=0) / mean[:, None]  # D_i
+        with np.errstate(divide="ignore"):
+            accel = np.sqrt(CHANGE_MARGIN * a_max / np.abs(bend)).min(axis=1)
+            jerk = np.cbrt(CHANGE_MARGIN * j_max * lengths[:, None] / np.abs(np.diff(bend, axis=0))).min(axis=1)
+        caps = np.minimum(caps, accel)
+        caps[:-1] = np.minimum(caps[:-1], jerk)
+        caps[1:] = np.minimum(caps[1:], jerk)
+        return caps
 
     def speeds(self, cap: np.ndarray) -> np.ndarray:
         """The speed profile ṡ at each waypoint under per-waypoint caps, at rest at the ends,

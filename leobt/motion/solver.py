@@ -66,8 +66,8 @@ class SegmentSolver:
         inp.minimum_duration = minimum_duration_s
         inp.control_interface = ruckig.ControlInterface.Position
         inp.synchronization = ruckig.Synchronization.Phase
-        inp.current_position, inp.current_velocity, inp.current_acceleration = (list(map(float, x)) for x in start)
-        inp.target_position, inp.target_velocity, inp.target_acceleration = (list(map(float, x)) for x in target)
+        inp.current_position, inp.current_velocity, inp.current_acceleration = (np.asarray(x, dtype=float).tolist() for x in start)
+        inp.target_position, inp.target_velocity, inp.target_acceleration = (np.asarray(x, dtype=float).tolist() for x in target)
         return self._calculate(f"segment from {np.round(start[0], 4).tolist()} to {np.round(target[0], 4).tolist()}")
 
     def straight(self, start: np.ndarray, goal: np.ndarray) -> StraightSegment:
