@@ -84,10 +84,10 @@ class SegmentSolver:
         try:
             result = self._line.calculate(line, path)
         except ruckig.RuckigError:
-            # ruckig 0.19 fails on inputs exactly at a profile boundary (e.g. 80 mm at 0.25 m/s,
-            # 1 m/s², 5 m/s³ reaches v_max exactly as the jerk phase ends); a velocity limit lower
-            # by one part in 10⁹ is off that boundary and changes the duration by as little.
-            line.max_velocity = [line.max_velocity[0] * (1 - 1e-9)]
+            # ruckig 0.19 fails on inputs exactly at a profile boundary: 80 mm at 1 m/s² and
+            # 5 m/s³ is 2·a³/j², where the jerk phases just reach a_max. An acceleration limit
+            # lower by one part in 10⁹ is off that boundary and changes the duration by as little.
+            line.max_acceleration = [line.max_acceleration[0] * (1 - 1e-9)]
             result = self._line.calculate(line, path)
         if result not in _SUCCESS:
             raise MotionError(f"ruckig cannot plan the straight move from {start.tolist()} to {goal.tolist()}: {result.name}")
