@@ -33,6 +33,10 @@ _MIN_PASS_SPEED = 1e-4
 
 _MAX_ROUNDS = 60
 
+_LATE_FACTOR = 0.8
+"""A segment slower than rest to rest (within the bound) has its end speeds scaled by this:
+a gentler step than a deviation's halving, as a blocked interval often clears with less."""
+
 DEVIATION_SAG_M = 5e-5
 """How far (m) the motion may sag from the chord between two deviation samples: sets the
 sampling step, and is added to the sampled bound so the reported deviation is an upper bound."""
@@ -142,19 +146,20 @@ def _chain(
             if deviation[k] > tolerance or late > 1e-9:
                 previous = excess[k]
                 excess[k] = max(deviation[k] - bound, late)
-                failing.append((k, previous > 0 and excess[k] > 0.75 * previous))
+                failing.append((k, previous > 0 and excess[k] > 0.75 * previous, deviation[k] > tolerance))
             else:
                 excess[k] = 0.0
         if not failing:
             return segments, float(deviation.max())
-        for k, stubborn in failing:
+        for k, stubborn, deviates in failing:
             if speed[k] <= 0 and speed[k + 1] <= 0:
                 raise MotionError(
                     f"segment {k} from waypoint {k} to {k + 1} leaves the path by "
                     f"{deviation[k] * 1e3:.2f} mm even at rest at both ends (bound {bound * 1e3:.2f} mm)"
                 )
+            factor = 0.5 if deviates else _LATE_FACTOR
             for i in (k, k + 1):
-                cap[i] = 0.0 if stubborn or speed[i] * 0.5 < _MIN_PASS_SPEED else speed[i] * 0.5
+                cap[i] = 0.0 if stubborn or speed[i] * factor < _MIN_PASS_SPEED else speed[i] * factor
         speed = geometry.speeds(cap)
         durations = geometry.durations(speed)
         new_velocity, new_acceleration = geometry.states(speed)
