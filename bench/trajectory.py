@@ -10,15 +10,20 @@ limits and the 3 mm deviation bound:
 - place: from above the end of the placed part, along the template P* to the next p^L.
 
 Printed per path: waypoint segments, the chained duration, the duration of the same path
-with a stop at every waypoint, their ratio, the planning time per segment (wall clock, one
-core, including the deviation checks), and the largest deviation from the waypoint polyline.
+with a stop at every waypoint, their ratio, the planning time per segment, and the bound on
+the deviation from the waypoint polyline. The planning time is the wall-clock time of a whole
+``through_waypoints`` call (deviation checks, re-planning rounds and the Trajectory included)
+divided by the path's segment count, in this one process pinned to one core; the median and
+the best of REPEATS calls are printed (the best is the figure without other processes'
+interference, the median shows that interference).
 
-Run: ``python bench/trajectory.py``
+Run: ``python bench/trajectory.py`` (it pins itself to core 0, like ``taskset -c 0``)
 """
 
 from __future__ import annotations
 
 import math
+import os
 import statistics
 import time
 
@@ -31,7 +36,7 @@ from leobt.motion.follow import hover_follow_waypoints
 
 HOVER_M = 0.05
 HOME = np.array([-0.25, 0.0, 0.30, 0.0])
-REPEATS = 5
+REPEATS = 7
 
 
 def draped_skeleton(box, leo, inside_fraction: float = 0.4, points: int = 120) -> np.ndarray:
@@ -58,8 +63,9 @@ def tangent_yaw(curve: np.ndarray) -> np.ndarray:
     return np.unwrap((theta + math.pi / 2) % math.pi - math.pi / 2, period=math.pi)
 
 
-def measure(path: np.ndarray, limits: MotionLimits) -> tuple[float, float, float, float]:
-    """Chained duration, stop-at-every-waypoint duration, ms per segment, max deviation."""
+def measure(path: np.ndarray, limits: MotionLimits) -> tuple[float, float, float, float, float]:
+    """Chained duration, stop-at-every-waypoint duration, median and best ms per segment,
+    deviation bound."""
     times = []
     for _ in range(REPEATS):
         start = time.perf_counter()
@@ -67,10 +73,13 @@ def measure(path: np.ndarray, limits: MotionLimits) -> tuple[float, float, float
         times.append(time.perf_counter() - start)
     stopped = through_waypoints(path, limits, stop_at_waypoints=True)
     segments = len(chained.segment_durations)
-    return chained.duration, stopped.duration, 1e3 * min(times) / segments, chained.max_deviation_m
+    per_segment = 1e3 / segments
+    return chained.duration, stopped.duration, statistics.median(times) * per_segment, min(times) * per_segment, chained.max_deviation_m
 
 
 def main() -> None:
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {0})
     limits = MotionLimits()
     rows = []
     for spec in PAPER_OBJECTS:
@@ -89,15 +98,19 @@ def main() -> None:
         for name, path in (("grasp", grasp), ("place", place)):
             rows.append((spec, box.name, name, len(path) - 1, *measure(path, limits)))
     print(f"limits: v {limits.velocity}, a {limits.acceleration}, j {limits.jerk}; Δh {HOVER_M * 1e3:g} mm; bound 3 mm")
-    print(f"{'object':<10} {'box':<11} {'path':<6} {'segs':>4} {'chained s':>9} {'stop s':>7} {'ratio':>6} {'ms/seg':>7} {'dev mm':>7}")
-    for spec, box, name, segs, chained, stopped, ms, dev in rows:
-        print(f"{spec:<10} {box:<11} {name:<6} {segs:>4} {chained:>9.2f} {stopped:>7.2f} {chained / stopped:>6.2f} {ms:>7.3f} {dev * 1e3:>7.2f}")
+    print(f"{'object':<10} {'box':<11} {'path':<6} {'segs':>4} {'chained s':>9} {'stop s':>7} {'ratio':>6} {'ms/seg':>7} {'best':>6} {'dev mm':>7}")
+    for spec, box, name, segs, chained, stopped, ms, best, dev in rows:
+        print(
+            f"{spec:<10} {box:<11} {name:<6} {segs:>4} {chained:>9.2f} {stopped:>7.2f} {chained / stopped:>6.2f} "
+            f"{ms:>7.3f} {best:>6.3f} {dev * 1e3:>7.2f}"
+        )
     total_chained = sum(r[4] for r in rows)
     total_stopped = sum(r[5] for r in rows)
     print(
         f"overall: ratio {total_chained / total_stopped:.2f} (worst {max(r[4] / r[5] for r in rows):.2f}), "
-        f"median {statistics.median(r[6] for r in rows):.3f} ms/segment (worst {max(r[6] for r in rows):.3f}), "
-        f"max deviation {max(r[7] for r in rows) * 1e3:.2f} mm"
+        f"median {statistics.median(r[6] for r in rows):.3f} ms/segment (worst path {max(r[6] for r in rows):.3f}; "
+        f"best-of-{REPEATS} median {statistics.median(r[7] for r in rows):.3f}), "
+        f"max deviation {max(r[8] for r in rows) * 1e3:.2f} mm"
     )
 
 

@@ -10,6 +10,7 @@ import pytest
 from conftest import assert_within_limits, finite_differences
 
 from leobt.motion import MotionError, MotionLimits, Workspace, point_to_point, through_waypoints
+from leobt.motion.pass_through import change_distance, reachable_speed
 from leobt.motion.polyline import distance_to_polyline
 
 LIMITS = MotionLimits()
@@ -73,6 +74,26 @@ def test_chained_path_does_not_stop_at_waypoints_and_is_faster():
     speed = np.linalg.norm(chained.samples(500).velocity[:, :3], axis=1)
     middle = speed[len(speed) // 4 : 3 * len(speed) // 4]
     assert middle.min() > 0.02
+
+
+@pytest.mark.parametrize("bound", [0.003, 0.001])
+def test_reported_deviation_is_an_upper_bound_of_the_densely_sampled_motion(bound):
+    """The chaining samples each segment sparsely but reports a certified bound: no 0.1 ms
+    sample of the motion is farther from the polyline than ``max_deviation_m``."""
+    zigzag = np.array([[0, 0, 0.1, 0], [0.03, 0.01, 0.1, 0.1], [0.06, -0.01, 0.12, 0.2], [0.09, 0.02, 0.1, 0.2], [0.12, 0, 0.1, 0]])
+    for waypoints in (arc_waypoints(), zigzag):
+        trajectory = through_waypoints(waypoints, LIMITS, max_deviation_m=bound)
+        dense = distance_to_polyline(trajectory.samples(10000).position[:, :3], waypoints[:, :3]).max()
+        assert dense <= trajectory.max_deviation_m + 1e-12
+        assert trajectory.max_deviation_m <= bound + 1e-9
+
+
+def test_reachable_speed_is_the_speed_whose_change_fills_the_length():
+    """The closed form inverts change_distance in both regimes (below and past a²/j)."""
+    for v_from, length in [(0.0, 0.001), (0.05, 0.02), (0.1, 0.3), (0.0, 0.5)]:
+        v_to = reachable_speed(v_from, length, 1.0, 5.0)
+        assert v_to > v_from
+        assert change_distance(v_from, v_to, 1.0, 5.0) == pytest.approx(length, rel=1e-6)
 
 
 def test_tighter_bound_is_kept_and_slower():
