@@ -2,8 +2,9 @@
 
 Same semantics as the PyBullet backend, on another engine:
 
-- Each arm's tool is a mocap body driven along its trajectory at every physics step; with
-  ``arm_model: ur3`` the UR3 links follow it through the shared closed-form inverse kinematics.
+- Each arm's tool is a gripper body pulled along its trajectory, sampled at every physics step,
+  by force-limited drives (leobt.backends.mujoco.gripper); with ``arm_model: ur3`` the UR3
+  links follow it through the shared closed-form inverse kinematics.
 - Close: the fingers move together; when they reach the object's width with part of the object
   between them, the enclosed segments are welded to the gripper (a grasp). Closing on nothing
   closes the fingers fully and FAILs with the reason. Open: the welds go, the fingers part.
@@ -26,7 +27,8 @@ from leobt.backends.base import Capability, CommandState, CommandStatus, Fault
 from leobt.backends.mujoco.camera import DepthCamera
 from leobt.backends.mujoco.chain import Chain
 from leobt.backends.mujoco.gripper import GripperGeometry
-from leobt.backends.mujoco.mjcf import OBSTACLE_GEOMS, finger_geom, grasp_weld, gripper_body, scene_xml
+from leobt.backends.mujoco.gripper import LINEAR_DRIVE, YAW_DRIVE
+from leobt.backends.mujoco.mjcf import DRIVE_AXES, OBSTACLE_GEOMS, drive_joint, finger_geom, grasp_weld, gripper_body, scene_xml
 from leobt.backends.mujoco.options import MuJoCoOptions, options_from_mapping
 from leobt.backends.mujoco.ur3 import UR3Arms
 from leobt.backends.registry import BackendError
@@ -60,6 +62,7 @@ class _ArmState:
 
     pose: np.ndarray
     gap_m: float
+    velocity: np.ndarray = field(default_factory=lambda: np.zeros(4))
     status: CommandStatus = CommandStatus(CommandState.IDLE)
     trajectory: Trajectory | None = None
     trajectory_start_s: float = 0.0
@@ -96,7 +99,13 @@ class MuJoCoBackend:
         self.data = mujoco.MjData(self.model)
         self._chain = Chain(self.model, self.rod.segments, self.rod.segment_length_m)
         self._chain.place(self.model, self.data, self.rod.nodes_from_centreline(scenario.start_centreline(200)))
-        self._mocap = {arm: int(self.model.body(gripper_body(arm)).mocapid[0]) for arm in Arm}
+        self._drive_qpos = {
+            arm: np.array([self.model.joint(drive_joint(arm, axis)).qposadr[0] for axis in DRIVE_AXES]) for arm in Arm
+        }
+        self._drive_actuators = {
+            arm: np.array([self.model.actuator(drive_joint(arm, axis)).id for axis in DRIVE_AXES]) for arm in Arm
+        }
+        self._feed_forward_s = np.array([LINEAR_DRIVE.kv / LINEAR_DRIVE.kp] * 3 + [YAW_DRIVE.kv / YAW_DRIVE.kp])
         self._fingers = {
             arm: [int(self.model.geom(finger_geom(arm, side)).id) for side in (-1, 1)] for arm in Arm
         }
@@ -116,7 +125,9 @@ class MuJoCoBackend:
             for arm in Arm:
                 self._gripper_geoms[arm] += self._ur3.geoms[arm][2:]  # the base and shoulder stand on the table
         for arm in Arm:
+            self.data.qpos[self._drive_qpos[arm]] = self._arms[arm].pose
             self._place_tool(arm)
+        mujoco.mj_forward(self.model, self.data)
         self._fault: Fault | None = None
         self._camera = DepthCamera(
             self.model, scenario.camera, np.random.default_rng(scenario.seed), rgb=self.options.rgb
@@ -179,8 +190,8 @@ class MuJoCoBackend:
         state.status = CommandStatus(CommandState.FAILED, f"halted at t = {self.time():.3f} s")
 
     def pose(self, arm: Arm) -> Pose4:
-        """The tool pose (the mocap body follows the command exactly)."""
-        return Pose4.from_array(self._arms[arm].pose)
+        """The measured tool pose: where the drive got the gripper (on the object when pressing)."""
+        return Pose4.from_array(self.data.qpos[self._drive_qpos[arm]])
 
     def home_pose(self, arm: Arm) -> Pose4:
         return self.scenario.arm_spec(arm).home
@@ -269,10 +280,13 @@ class MuJoCoBackend:
         state = self._arms[arm]
         if state.trajectory is not None:
             elapsed = (self._physics_steps + 1) * dt - state.trajectory_start_s
-            state.pose = state.trajectory.sample(elapsed).position
+            sample = state.trajectory.sample(elapsed)
+            state.pose, state.velocity = sample.position, sample.velocity
             self._place_tool(arm)
             if elapsed >= state.trajectory.duration - 1e-9:
                 state.trajectory = None
+                state.velocity = np.zeros(4)
+                self._place_tool(arm)
                 if state.motion_command and state.status.state is CommandState.RUNNING:
                     state.status = CommandStatus(CommandState.SUCCEEDED)
         if state.gap_target_m is not None:
@@ -311,7 +325,7 @@ class MuJoCoBackend:
     def _enclosed(self, arm: Arm, opening_m: float | None = None) -> np.ndarray:
         """Segments whose centre line lies between the arm's fingers (at ``opening_m`` or as they are)."""
         jaws = replace(self.gripper.jaw_space(), opening_m=opening_m or self._arms[arm].gap_m)
-        return enclosed_segments(jaws, Pose4.from_array(self._arms[arm].pose), self._chain.nodes(self.data))
+        return enclosed_segments(jaws, self.pose(arm), self._chain.nodes(self.data))
 
     def _weld(self, arm: Arm, k: int) -> None:
         """Switch on the weld of segment k to the gripper, at their present relative pose."""
@@ -332,10 +346,9 @@ class MuJoCoBackend:
         self._arms[arm].held = []
 
     def _place_tool(self, arm: Arm) -> None:
-        x, y, z, theta = self._arms[arm].pose
-        mocap = self._mocap[arm]
-        self.data.mocap_pos[mocap] = (x, y, z)
-        self.data.mocap_quat[mocap] = (math.cos(theta / 2), 0.0, 0.0, math.sin(theta / 2))
+        """Aim the drives at the commanded pose, with the velocity as feed-forward."""
+        state = self._arms[arm]
+        self.data.ctrl[self._drive_actuators[arm]] = state.pose + self._feed_forward_s * state.velocity
         if self._ur3 is not None:
             self._ur3.follow(self.data, arm, self._arms[arm].pose)
 

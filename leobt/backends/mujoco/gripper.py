@@ -1,18 +1,36 @@
-"""The parallel gripper's shape: two fingers hanging under the tool point, closing across y.
+"""The parallel gripper: its sizes, and the force-limited drive that carries it.
 
-The tool point (TCP) is the centre of the space between the fingers; the fingers reach
-``reach_below_m`` under it and ``reach_above_m`` over it, are ``finger_length_m`` long along the
-tool's x-axis (the object's tangent) and ``finger_thickness_m`` thick. They open wide enough
-for the object with a margin on each side, and close to the object's width when it lies between
-them (to ``closed_gap_m`` on nothing).
+The sizes are the PyBullet gripper's (leobt.backends.pybullet.gripper), so both engines grasp
+and press alike: the tool point (TCP) is centred between the fingers; the fingers open to d_O
+plus max(20 mm, 0.3·d_O), reach 0.6·d_O/2 under the TCP (a gripper closing on a rod lying on
+the table stays clear of the table) and d_O/2 + 10 mm over it, are max(30 mm, d_O/2) long along
+the tool's x-axis and 8 mm thick. They close to the object's width when it lies between them,
+fully on nothing, in 0.25 s.
+
+The drive: the gripper is a 0.4 kg body on joints x, y, z, θ (gravity compensated, like an arm
+holding its tool), each driven towards the trajectory by a PD actuator with the trajectory's
+velocity as feed-forward, saturated at 60 N (the PyBullet drive's force limit) and 5 N·m. So a
+closed gripper sent below the object's surface (Fix) presses on it with at most that force and
+stops there, instead of cutting through it.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from leobt.backends.sim.jaws import JawSpace
 from leobt.catalog import LEO
+
+FINGER_THICKNESS_M = 0.008
+PALM_HEIGHT_M = 0.03
+CLOSED_GAP_M = 0.002
+GRIPPER_MASS_KG = 0.4
+GRIPPER_INERTIA_KGM2 = 5e-4
+DRIVE_FORCE_N = 60.0
+DRIVE_TORQUE_NM = 5.0
+DRIVE_FREQUENCY_RAD_S = 100.0
+"""The drive's natural frequency: stiff enough to follow within ~0.1 mm, soft enough for the step."""
 
 
 @dataclass(frozen=True)
@@ -21,23 +39,22 @@ class GripperGeometry:
 
     opening_m: float
     object_width_m: float
-    finger_length_m: float = 0.03
-    finger_thickness_m: float = 0.01
-    reach_below_m: float = 0.015
-    reach_above_m: float = 0.06
-    closed_gap_m: float = 0.002
-    palm_height_m: float = 0.03
+    finger_length_m: float
+    reach_below_m: float
+    reach_above_m: float
+    finger_thickness_m: float = FINGER_THICKNESS_M
+    closed_gap_m: float = CLOSED_GAP_M
+    palm_height_m: float = PALM_HEIGHT_M
 
     @classmethod
     def for_object(cls, leo: LEO) -> GripperGeometry:
-        """A gripper for the LEO: opens 20 mm wider than it on each side (Robotiq 2F-85: 85 mm at
-        least); the fingertips stay above the table when the TCP is at the centre line."""
         width = leo.width_m
         return cls(
-            opening_m=max(0.085, width + 0.04),
+            opening_m=width + max(0.02, 0.3 * width),
             object_width_m=width,
-            reach_below_m=min(0.015, 0.4 * width),
-            reach_above_m=max(0.06, width),
+            finger_length_m=max(0.03, 0.5 * width),
+            reach_below_m=0.6 * width / 2,
+            reach_above_m=width / 2 + 0.01,
         )
 
     @property
@@ -53,3 +70,21 @@ class GripperGeometry:
             reach_below_m=self.reach_below_m,
             reach_above_m=self.reach_above_m,
         )
+
+
+@dataclass(frozen=True)
+class DriveGains:
+    """PD gains of one drive axis: force = kp·(q* − q) + kv·(v* − v), clamped to ±limit."""
+
+    kp: float
+    kv: float
+    limit: float
+
+    @classmethod
+    def critically_damped(cls, inertia: float, limit: float) -> DriveGains:
+        kp = inertia * DRIVE_FREQUENCY_RAD_S**2
+        return cls(kp=kp, kv=2 * math.sqrt(kp * inertia), limit=limit)
+
+
+LINEAR_DRIVE = DriveGains.critically_damped(GRIPPER_MASS_KG, DRIVE_FORCE_N)
+YAW_DRIVE = DriveGains.critically_damped(GRIPPER_INERTIA_KGM2, DRIVE_TORQUE_NM)

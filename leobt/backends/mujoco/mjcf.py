@@ -11,8 +11,9 @@ What the model holds, all in the box frame (table top z = 0):
   has an explicit ``<inertial>`` (ρ·A·ℓ), as capsule caps would otherwise add mass. Segments
   closer than their width along the chain do not collide with each other;
 - with ``arm_model: ur3``, the UR3 links as mocap capsules (leobt.backends.mujoco.ur3);
-- each gripper as a mocap body (the tool frame: x along the jaws, jaws across y, TCP at the
-  origin) with a palm and two finger geoms, and an inactive weld to every segment, switched on
+- each gripper as a body on x, y, z and yaw joints with force-limited PD drives (see
+  leobt.backends.mujoco.gripper; its frame is the tool's: x along the jaws, jaws across y, TCP at
+  the origin), a palm and two finger geoms, and an inactive weld to every segment, switched on
   for the segments the jaws close on;
 - the top-view camera with the scenario's intrinsics (OpenCV frame rotated to MuJoCo's, which
   looks along −z with y up) and an offscreen buffer of the image's size.
@@ -27,7 +28,13 @@ import numpy as np
 
 from leobt.arms import Arm
 from leobt.backends.mujoco import ur3
-from leobt.backends.mujoco.gripper import GripperGeometry
+from leobt.backends.mujoco.gripper import (
+    GRIPPER_INERTIA_KGM2,
+    GRIPPER_MASS_KG,
+    LINEAR_DRIVE,
+    YAW_DRIVE,
+    GripperGeometry,
+)
 from leobt.backends.mujoco.options import MuJoCoOptions
 from leobt.backends.sim.guards import box_walls
 from leobt.backends.sim.rod import GRAVITY_M_S2, RodDiscretization
@@ -53,6 +60,14 @@ def rod_body(k: int) -> str:
 
 def gripper_body(arm: Arm) -> str:
     return f"{arm.value}_gripper"
+
+
+DRIVE_AXES = ("x", "y", "z", "yaw")
+"""The gripper's joints, in the order of a pose [x, y, z, θ]."""
+
+
+def drive_joint(arm: Arm, axis: str) -> str:
+    return f"{arm.value}_drive_{axis}"
 
 
 def finger_geom(arm: Arm, side: int) -> str:
@@ -136,7 +151,12 @@ def add_rod_chain(
 def _gripper(
     worldbody: ET.Element, arm: Arm, geometry: GripperGeometry, contact: dict[str, str], coupling_m: float
 ) -> None:
-    body = _sub(worldbody, "body", name=gripper_body(arm), mocap="true")
+    body = _sub(worldbody, "body", name=gripper_body(arm), gravcomp="1")
+    for axis in DRIVE_AXES:
+        direction = {"x": "1 0 0", "y": "0 1 0"}.get(axis, "0 0 1")
+        _sub(body, "joint", name=drive_joint(arm, axis), type_="hinge" if axis == "yaw" else "slide", axis=direction,
+             limited="false")
+    _sub(body, "inertial", pos="0 0 0", mass=_f(GRIPPER_MASS_KG), diaginertia=_f(*[GRIPPER_INERTIA_KGM2] * 3))
     half_height = (geometry.reach_above_m + geometry.reach_below_m) / 2
     centre_z = (geometry.reach_above_m - geometry.reach_below_m) / 2
     colour = "0.2 0.3 0.8 1" if arm is Arm.LEFT else "0.8 0.2 0.2 1"
@@ -193,6 +213,12 @@ def scene_xml(scenario: Scenario, options: MuJoCoOptions, rod: RodDiscretization
         _gripper(world, arm, gripper, contact, coupling_m=ur3.COUPLING_M if scenario.arm_model == "ur3" else 0.0)
     if scenario.arm_model == "ur3":
         ur3.add_arm_bodies(world, scenario, gripper, obstacle)
+    actuators = _sub(root, "actuator")
+    for arm in Arm:
+        for axis in DRIVE_AXES:
+            gains = YAW_DRIVE if axis == "yaw" else LINEAR_DRIVE
+            _sub(actuators, "general", name=drive_joint(arm, axis), joint=drive_joint(arm, axis),
+                 gainprm=_f(gains.kp), biastype="affine", biasprm=_f(0, -gains.kp, -gains.kv), forcerange=_f(-gains.limit, gains.limit))
     exclusions = _sub(root, "contact")
     reach = self_contact_reach(rod)
     for i in range(rod.segments):

@@ -36,7 +36,7 @@ class MuJoCoOptions:
     contact_solimp: tuple[float, float, float] = (0.99, 0.999, 0.001)
     friction: float = 0.8
     weld_solref: tuple[float, float] = (0.001, 1.0)
-    gripper_stroke_s: float = 0.4
+    gripper_stroke_s: float = 0.25
     solver_iterations: int = 50
     rgb: bool = False
 

@@ -10,7 +10,7 @@ from leobt.arms import Arm
 from leobt.backends.base import CommandState, CommandStatus
 from leobt.backends.mujoco.backend import MuJoCoBackend
 from leobt.catalog import parse_box, parse_object
-from leobt.motion import point_to_point
+from leobt.motion import point_to_point, through_waypoints
 from leobt.scenario import Scenario, StartSpec
 
 ROD_Y_M = -0.18
@@ -48,3 +48,16 @@ def rod_point(sim: MuJoCoBackend, fraction: float) -> np.ndarray:
     along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(nodes, axis=0), axis=1))])
     s = fraction * along[-1]
     return np.array([np.interp(s, along, nodes[:, axis]) for axis in range(3)])
+
+
+def swing(sim: MuJoCoBackend, arm: Arm, pivot_xy: np.ndarray, angle_rad: float) -> CommandStatus:
+    """Carry the arm's tool along a horizontal arc about ``pivot_xy``, turning the tool with it:
+    a pure bend of a rod held at the pivot, no pull along it."""
+    start = sim.pose(arm).as_array()
+    radius_xy = start[:2] - pivot_xy
+    angles = np.linspace(0.0, angle_rad, 13)
+    c, s = np.cos(angles), np.sin(angles)
+    xy = pivot_xy + np.column_stack([c * radius_xy[0] - s * radius_xy[1], s * radius_xy[0] + c * radius_xy[1]])
+    waypoints = np.column_stack([xy, np.full(len(angles), start[2]), start[3] + angles])
+    sim.start_motion(arm, through_waypoints(waypoints, sim.motion_limits, max_deviation_m=0.001))
+    return wait(sim, arm)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from mujoco_scenes import ROD_Y_M, grip, move, rod_point, short_scenario, wait
+from mujoco_scenes import ROD_Y_M, grip, move, rod_point, short_scenario, swing, wait
 
 from leobt.arms import Arm
 from leobt.backends.base import CommandState
@@ -39,7 +39,7 @@ def test_a_closed_gripper_holds_the_rod_and_it_follows_the_tool(backend):
         rotated = np.array([c * held[0] - s * held[1], s * held[0] + c * held[1], held[2]])
         worst = max(worst, float(np.linalg.norm(rod_point(backend, 0.2) - pose.position - rotated)))
     assert backend.command_status(Arm.RIGHT).state is CommandState.SUCCEEDED
-    assert backend.pose(Arm.RIGHT).as_array() == pytest.approx(goal, abs=1e-9)
+    assert backend.pose(Arm.RIGHT).as_array() == pytest.approx(goal, abs=1e-4)  # the drive settles on the goal
     assert worst < 0.003  # the held point rides with the tool within 3 mm while it turns and moves
     assert backend.fault() is None
 
@@ -65,44 +65,62 @@ def test_opening_releases_the_rod_where_it_was_put(backend):
     assert rod_point(backend, 0.2)[2] == pytest.approx(backend.scenario.leo.width_m / 2, abs=1e-3)
 
 
-def test_a_pressing_gripper_holds_the_rod_while_the_other_drags_its_end(backend):
-    """Fix: the closed assistant presses the rod onto the table; the active arm pulls the far end."""
-    assert grip(backend, Arm.LEFT, True).state is CommandState.FAILED  # closed on nothing, ready to press
-    pressed = rod_point(backend, 0.5)
-    surface = pressed[2] + backend.scenario.leo.width_m / 2
-    reach_below = backend.gripper.reach_below_m
-    assert move(backend, Arm.LEFT, [pressed[0], pressed[1], 0.15, 0.0]).state is CommandState.SUCCEEDED
-    squeeze = 0.004
-    assert move(backend, Arm.LEFT, [pressed[0], pressed[1], surface + reach_below - squeeze, 0.0]).state is CommandState.SUCCEEDED
+def press(sim: MuJoCoBackend, arm: Arm, fraction: float) -> np.ndarray:
+    """Close on nothing, then Fix: send the closed fingertips 4 mm below the rod's top surface."""
+    assert grip(sim, arm, True).state is CommandState.FAILED  # closed on nothing, ready to press
+    point = rod_point(sim, fraction)
+    surface = point[2] + sim.scenario.leo.width_m / 2
+    assert move(sim, arm, [point[0], point[1], 0.12, 0.0]).state is CommandState.SUCCEEDED
+    target = surface + sim.gripper.reach_below_m - 0.004
+    assert move(sim, arm, [point[0], point[1], target, 0.0]).state is CommandState.SUCCEEDED
+    return point
+
+
+def test_a_pressing_gripper_holds_the_rod_while_the_other_releases_it(backend):
+    """Fix: the active arm has dragged its end aside; the closed assistant presses the rod onto
+    the table, stopping on its surface; the active arm opens and leaves."""
     grasp(backend, Arm.RIGHT, 0.1)
     tool = backend.pose(Arm.RIGHT).position
-    assert move(backend, Arm.RIGHT, [tool[0], tool[1] + 0.08, tool[2] + 0.03, 0.0]).state is CommandState.SUCCEEDED
+    assert move(backend, Arm.RIGHT, [tool[0], tool[1] + 0.03, tool[2], 0.0]).state is CommandState.SUCCEEDED
+    pressed = press(backend, Arm.LEFT, 0.6)
+    drive_force = -backend.data.actuator_force[backend._drive_actuators[Arm.LEFT][2]]
+    assert 0.0 < drive_force <= 60.0  # the force-limited drive presses on the rod ...
+    assert backend.pose(Arm.LEFT).z > backend._arms[Arm.LEFT].pose[2] + 0.003  # ... and stops on its surface
+    assert grip(backend, Arm.RIGHT, False).state is CommandState.SUCCEEDED
+    assert move(backend, Arm.RIGHT, [*(backend.pose(Arm.RIGHT).position + [0.0, 0.0, 0.1]), 0.0]).state is CommandState.SUCCEEDED
+    for _ in range(15):
+        backend.step()
     assert backend.fault() is None
-    under = rod_point(backend, 0.5)
-    assert np.linalg.norm(under[:2] - pressed[:2]) < 0.01  # held in place by the presser's friction
-    assert under[2] < pressed[2]  # squeezed into the table's soft contact, never through it
-    assert under[2] > pressed[2] - 0.005
+    held = rod_point(backend, 0.6)
+    assert np.linalg.norm(held[:2] - pressed[:2]) < 0.003
+    assert held[2] == pytest.approx(pressed[2], abs=0.003)  # pressed onto the table, not through it
+    assert rod_point(backend, 0.1)[2] == pytest.approx(pressed[2], abs=0.003)  # the released end lies on the table
 
 
 def test_the_bent_rod_springs_back_when_released(backend):
-    """Bend the rod sideways around a presser, release: the elastic rod straightens again."""
-    assert grip(backend, Arm.LEFT, True).state is CommandState.FAILED
-    pressed = rod_point(backend, 0.55)
-    assert move(backend, Arm.LEFT, [pressed[0], pressed[1], 0.12, 0.0]).state is CommandState.SUCCEEDED
-    depth = pressed[2] + backend.scenario.leo.width_m / 2 + backend.gripper.reach_below_m - 0.004
-    assert move(backend, Arm.LEFT, [pressed[0], pressed[1], depth, 0.0]).state is CommandState.SUCCEEDED
+    """One gripper clamps the rod, the other bends it 20° about the clamp and lets go: the elastic
+    rod straightens out again (friction on the table is far below its bending stiffness)."""
+    grasp(backend, Arm.LEFT, 0.55)
+    clamp = backend.pose(Arm.LEFT).position
     grasp(backend, Arm.RIGHT, 0.05)
-    tool = backend.pose(Arm.RIGHT).position
-    assert move(backend, Arm.RIGHT, [tool[0], tool[1] + 0.07, tool[2], 0.0]).state is CommandState.SUCCEEDED
-    bent = rod_point(backend, 0.0)[1] - ROD_Y_M
-    assert bent > 0.05
+    assert swing(backend, Arm.RIGHT, clamp[:2], -0.35).state is CommandState.SUCCEEDED
+
+    def off_line() -> float:
+        """Distance of the rod's first end from the straight line of the clamped segment."""
+        held = backend._arms[Arm.LEFT].held[0]
+        nodes = backend.true_centreline()
+        axis = (nodes[held + 1] - nodes[held])[:2]
+        axis /= np.linalg.norm(axis)
+        relative = (nodes[0] - nodes[held])[:2]
+        return abs(float(axis[0] * relative[1] - axis[1] * relative[0]))
+
+    bent = off_line()
+    assert bent > 0.03
     assert grip(backend, Arm.RIGHT, False).state is CommandState.SUCCEEDED
     assert move(backend, Arm.RIGHT, [*(backend.pose(Arm.RIGHT).position + [0.0, 0.0, 0.08]), 0.0]).state is CommandState.SUCCEEDED
     for _ in range(30):
         backend.step()
-    after = rod_point(backend, 0.0)[1] - ROD_Y_M
-    # E·I of PEF pushes the end back against the table's friction: most of the bend is gone.
-    assert after < 0.5 * bent
+    assert off_line() < 0.2 * bent
     assert backend.fault() is None
 
 
@@ -157,7 +175,7 @@ def test_the_ur3_links_follow_the_tool_and_refuse_what_is_out_of_reach():
     point = rod_point(sim, 0.2)
     assert move(sim, Arm.RIGHT, [point[0], point[1], 0.15, 0.3]).state is CommandState.SUCCEEDED
     mount = sim._ur3._mounts[Arm.RIGHT]
-    assert mount.tool_pose(sim._ur3.joints[Arm.RIGHT]) == pytest.approx(sim.pose(Arm.RIGHT).as_array(), abs=1e-6)
+    assert mount.tool_pose(sim._ur3.joints[Arm.RIGHT]) == pytest.approx(sim._arms[Arm.RIGHT].pose, abs=1e-6)
     start = sim.pose(Arm.RIGHT).as_array()
     sim.start_motion(Arm.RIGHT, point_to_point(start, [1.2, 0.0, 0.15, 0.0], MotionLimits()))
     status = sim.command_status(Arm.RIGHT)
