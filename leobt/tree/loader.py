@@ -199,8 +199,10 @@ class _Loader:
             for message in node_type.rules(params, [child.name for child in children]):
                 self.problem(file, line, f"{node_type.name}: {message}")
                 ok = False
+        if not ok:
+            return None
         name, explicit = self.node_name(node_type, body, file, params, subtree)
-        if not ok or name is None:
+        if name is None:
             return None
         if subtree is not None:  # the included root takes the include's place and name
             root = children[0]

@@ -1,0 +1,106 @@
+"""The loop's steps: choosing the active arm, swapping roles, planning references, counting
+cycles, and the two tests that end the loop."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from py_trees.blackboard import Blackboard
+from scripted_backend import ScriptedBackend
+from ticking import run_ticks, tree_from_yaml
+
+from leobt.arms import Arm
+from leobt.geometry.shape_difference import ShapeDifference
+from leobt.geometry.template import spiral_template
+from leobt.perception.hybrid_model import HybridModel
+from leobt.perception.pipeline import Perception
+
+
+def line(x0: float, x1: float, y: float = -0.2) -> np.ndarray:
+    return np.column_stack([np.linspace(x0, x1, 30), np.full(30, y), np.full(30, 0.019)])
+
+
+def tick_once(text: str, tmp_path, backend) -> tuple[str, str]:
+    tree = tree_from_yaml(f"root:\n  {text}\n", tmp_path, backend)
+    run_ticks(tree, backend, 1)
+    return tree.root.status.name, tree.root.feedback_message
+
+
+@pytest.mark.parametrize(("x0", "x1", "nearest"), [(-0.9, -0.3, Arm.LEFT), (0.3, 0.9, Arm.RIGHT)])
+def test_the_active_arm_is_the_one_nearer_to_the_skeleton(scenario, tmp_path, x0, x1, nearest):
+    Blackboard.set("/perception", Perception(True, "", skeleton=line(x0, x1)))
+    status, _ = tick_once("choose_active_arm", tmp_path, ScriptedBackend(scenario))
+    assert status == "SUCCESS"
+    assert (Blackboard.get("/active"), Blackboard.get("/assistant"), Blackboard.get("/nearest")) == (nearest, nearest.other, nearest)
+
+
+def test_choosing_again_keeps_the_roles_and_the_condition_sees_the_difference(scenario, tmp_path):
+    backend = ScriptedBackend(scenario)
+    Blackboard.set("/active", Arm.LEFT)
+    Blackboard.set("/assistant", Arm.RIGHT)
+    Blackboard.set("/perception", Perception(True, "", skeleton=line(0.3, 0.9)))
+    assert tick_once("choose_active_arm", tmp_path, backend)[0] == "SUCCESS"
+    assert Blackboard.get("/active") is Arm.LEFT and Blackboard.get("/nearest") is Arm.RIGHT
+    status, message = tick_once("active_is_nearest", tmp_path, backend)
+    assert status == "FAILURE" and message == "right is nearer to P^O but left is active"
+    assert tick_once("swap_roles", tmp_path, backend)[0] == "SUCCESS"
+    assert (Blackboard.get("/active"), Blackboard.get("/assistant")) == (Arm.RIGHT, Arm.LEFT)
+    assert tick_once("active_is_nearest", tmp_path, backend)[0] == "SUCCESS"
+
+
+def test_with_nothing_outside_the_active_arm_stays(scenario, tmp_path):
+    Blackboard.set("/active", Arm.RIGHT)
+    Blackboard.set("/perception", Perception(True, ""))
+    assert tick_once("choose_active_arm", tmp_path, ScriptedBackend(scenario))[0] == "SUCCESS"
+    assert Blackboard.get("/nearest") is Arm.RIGHT
+
+
+@pytest.mark.parametrize("active", [Arm.LEFT, Arm.RIGHT])
+def test_placing_point_is_delta_l_from_the_j_axis_on_the_active_side(scenario, tmp_path, active):
+    template = spiral_template(scenario.box, scenario.leo)
+    skeleton = scenario.start_centreline(60)
+    perception = Perception(True, "", skeleton=skeleton, outside_points=skeleton)
+    Blackboard.set("/model", HybridModel.build(perception, template))
+    Blackboard.set("/active", active)
+    status, _ = tick_once("plan_references: {placing_offset_m: 0.05}", tmp_path, ScriptedBackend(scenario))
+    assert status == "SUCCESS"
+    refs = Blackboard.get("/refs")
+    assert refs.placing.x * active.side == pytest.approx(0.05, abs=template.spacing_m)
+    # p^F lies about δ_f = 100 mm from p^L
+    assert np.linalg.norm(refs.fixing.position[:2] - refs.placing.position[:2]) >= 0.1
+
+
+def test_the_cycle_guard_stops_a_loop_that_does_not_end(scenario, tmp_path):
+    backend = ScriptedBackend(scenario)
+    tree = tree_from_yaml("root:\n  next_cycle: {max_cycles: 2}\n", tmp_path, backend)
+    history = run_ticks(tree, backend, 3)
+    assert [h["next_cycle"] for h in history] == ["SUCCESS", "SUCCESS", "FAILURE"]
+    assert Blackboard.get("/cycle") == 2
+    assert "max_cycles = 2" in tree.root.feedback_message
+
+
+@pytest.mark.parametrize(("e_mm", "status"), [(19.0, "SUCCESS"), (23.5, "SUCCESS"), (24.0, "FAILURE"), (14.0, "FAILURE")])
+def test_e_converges_within_a_quarter_of_e_star(scenario, tmp_path, e_mm, status):
+    # PEF-972: d_O = 38 mm, e* = 19 mm; 25 % of e* is 4.75 mm
+    Blackboard.set("/history", [ShapeDifference(0.0, 0.4, 0.4, 0, 150), ShapeDifference(e_mm / 1e3, 0.0, e_mm / 1e3, 150, 150)])
+    assert tick_once("e_converged: {tolerance: 0.25}", tmp_path, ScriptedBackend(scenario))[0] == status
+
+
+@pytest.mark.parametrize(("skeleton", "status"), [(line(0.3, 0.305), "SUCCESS"), (line(0.3, 0.4), "FAILURE"), (np.empty((0, 3)), "SUCCESS")])
+def test_nothing_outside_allows_a_few_millimetres(scenario, tmp_path, skeleton, status):
+    Blackboard.set("/perception", Perception(True, "", skeleton=skeleton))
+    assert tick_once("nothing_outside_box: {max_outside_m: 0.01}", tmp_path, ScriptedBackend(scenario))[0] == status
+
+
+def test_a_failed_perception_is_retried_then_fails_with_its_reason(scenario, tmp_path):
+    from leobt.perception.frame import DepthFrame
+
+    camera = scenario.camera
+    empty = DepthFrame(np.zeros((camera.height, camera.width)), camera.K, camera.T_box_camera)
+    backend = ScriptedBackend(scenario, frames=[empty])
+    Blackboard.set("/template", spiral_template(scenario.box, scenario.leo))
+    tree = tree_from_yaml("root:\n  retry: {attempts: 2, child: observe}\n", tmp_path, backend)
+    history = run_ticks(tree, backend, 2)
+    assert [h["retry"] for h in history] == ["RUNNING", "FAILURE"]
+    assert backend.captures == 2
+    assert tree.root.children[0].feedback_message.startswith("perception: no valid depth")

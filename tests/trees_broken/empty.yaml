@@ -1,0 +1,1 @@
+# expect: empty.yaml:1: empty tree file

@@ -1,0 +1,4 @@
+# included by broken_subtree.yaml
+root:
+  sequence:
+    children: [hoover]

@@ -1,0 +1,2 @@
+root:
+  subtree: {file: cycle_b.yaml}

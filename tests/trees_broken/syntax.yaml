@@ -1,0 +1,6 @@
+# expect: syntax.yaml:5: YAML syntax error
+root:
+  sequence:
+    children:
+   - success
+      - failure

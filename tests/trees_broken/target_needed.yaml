@@ -1,0 +1,3 @@
+# expect: target_needed.yaml:3: primitive 'hover' needs a 'target'
+root:
+  movement: {arm: active, gripper: open, primitive: hover}
