@@ -14,8 +14,8 @@ with a stop at every waypoint, their ratio, the planning time per segment, and t
 the deviation from the waypoint polyline. The planning time is the wall-clock time of a whole
 ``through_waypoints`` call (deviation checks, re-planning rounds and the Trajectory included)
 divided by the path's segment count, in this one process pinned to one core; the median and
-the best of REPEATS calls are printed (the best is the figure without other processes'
-interference, the median shows that interference).
+the best of REPEATS calls are printed, and the median CPU time of the process per segment
+(the figure other processes' load on the same core cannot inflate).
 
 Run: ``python bench/trajectory.py`` (it pins itself to core 0, like ``taskset -c 0``)
 """
@@ -63,18 +63,19 @@ def tangent_yaw(curve: np.ndarray) -> np.ndarray:
     return np.unwrap((theta + math.pi / 2) % math.pi - math.pi / 2, period=math.pi)
 
 
-def measure(path: np.ndarray, limits: MotionLimits) -> tuple[float, float, float, float, float]:
-    """Chained duration, stop-at-every-waypoint duration, median and best ms per segment,
-    deviation bound."""
-    times = []
+def measure(path: np.ndarray, limits: MotionLimits) -> tuple[float, float, float, float, float, float]:
+    """Chained duration, stop-at-every-waypoint duration, median and best wall-clock ms per
+    segment, median CPU ms per segment, deviation bound."""
+    times, cpu = [], []
     for _ in range(REPEATS):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         chained = through_waypoints(path, limits)
         times.append(time.perf_counter() - start)
+        cpu.append(time.process_time() - start_cpu)
     stopped = through_waypoints(path, limits, stop_at_waypoints=True)
     segments = len(chained.segment_durations)
     per_segment = 1e3 / segments
-    return chained.duration, stopped.duration, statistics.median(times) * per_segment, min(times) * per_segment, chained.max_deviation_m
+    return chained.duration, stopped.duration, statistics.median(times) * per_segment, min(times) * per_segment, statistics.median(cpu) * per_segment, chained.max_deviation_m
 
 
 def main() -> None:
@@ -98,19 +99,19 @@ def main() -> None:
         for name, path in (("grasp", grasp), ("place", place)):
             rows.append((spec, box.name, name, len(path) - 1, *measure(path, limits)))
     print(f"limits: v {limits.velocity}, a {limits.acceleration}, j {limits.jerk}; Δh {HOVER_M * 1e3:g} mm; bound 3 mm")
-    print(f"{'object':<10} {'box':<11} {'path':<6} {'segs':>4} {'chained s':>9} {'stop s':>7} {'ratio':>6} {'ms/seg':>7} {'best':>6} {'dev mm':>7}")
-    for spec, box, name, segs, chained, stopped, ms, best, dev in rows:
+    print(f"{'object':<10} {'box':<11} {'path':<6} {'segs':>4} {'chained s':>9} {'stop s':>7} {'ratio':>6} {'ms/seg':>7} {'best':>6} {'cpu':>6} {'dev mm':>7}")
+    for spec, box, name, segs, chained, stopped, ms, best, cpu, dev in rows:
         print(
             f"{spec:<10} {box:<11} {name:<6} {segs:>4} {chained:>9.2f} {stopped:>7.2f} {chained / stopped:>6.2f} "
-            f"{ms:>7.3f} {best:>6.3f} {dev * 1e3:>7.2f}"
+            f"{ms:>7.3f} {best:>6.3f} {cpu:>6.3f} {dev * 1e3:>7.2f}"
         )
     total_chained = sum(r[4] for r in rows)
     total_stopped = sum(r[5] for r in rows)
     print(
         f"overall: ratio {total_chained / total_stopped:.2f} (worst {max(r[4] / r[5] for r in rows):.2f}), "
         f"median {statistics.median(r[6] for r in rows):.3f} ms/segment (worst path {max(r[6] for r in rows):.3f}; "
-        f"best-of-{REPEATS} median {statistics.median(r[7] for r in rows):.3f}), "
-        f"max deviation {max(r[8] for r in rows) * 1e3:.2f} mm"
+        f"best-of-{REPEATS} median {statistics.median(r[7] for r in rows):.3f}, CPU-time median "
+        f"{statistics.median(r[8] for r in rows):.3f}), max deviation {max(r[9] for r in rows) * 1e3:.2f} mm"
     )
 
 
