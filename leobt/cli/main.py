@@ -17,6 +17,8 @@ from leobt.errors import LeobtError
 
 COMMANDS: dict[str, str] = {
     "template": "leobt.cli.template",
+    "run": "leobt.cli.run",
+    "replay": "leobt.cli.replay",
     "perceive": "leobt.cli.perceive",
     "validate": "leobt.cli.validate",
     "nodes": "leobt.cli.nodes",
