@@ -91,7 +91,7 @@ class PyBulletBackend:
         p.setGravity(0.0, 0.0, -9.81, physicsClientId=c)
         p.setTimeStep(self.dt, physicsClientId=c)
         p.setPhysicsEngineParameter(numSolverIterations=self.options.solver_iterations, physicsClientId=c)
-        self.table = build_table(c, scenario, self.options.friction)
+        self.table = build_table(c, scenario, self.options.friction, visible=gui)
         self.walls, self.wall_bodies = build_walls(c, scenario, self.options.friction)
         self.guard_limits = guards.GuardLimits()
         self.geometry = GripperGeometry.for_width(scenario.leo.width_m)
@@ -107,7 +107,7 @@ class PyBulletBackend:
         self.object = RodChain(c, self.rod, nodes, linear_damping=self.options.linear_damping,
                                angular_damping=self.rod.angular_damping(self.options.angular_damping),
                                friction=self.options.friction)
-        self.camera = Camera(c, scenario.camera)
+        self.camera = Camera(c, scenario.camera, scenario.table, self.table)
         self._last_render: Render | None = None
 
     # -- commands -----------------------------------------------------------------------------
@@ -117,7 +117,8 @@ class PyBulletBackend:
         if self._refuse_if_faulted(state):
             return
         start = np.asarray(trajectory.sample(0.0).position)
-        gap = float(np.linalg.norm(start[:3] - state.commanded[:3]))
+        measured = state.gripper.pose().position
+        gap = float(min(np.linalg.norm(start[:3] - state.commanded[:3]), np.linalg.norm(start[:3] - measured)))
         if gap > START_TOLERANCE_M:
             state.status = CommandStatus(
                 CommandState.FAILED,

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-from leobt.scenario import CameraSpec
+from leobt.backends.pybullet.scene import TABLE_RGB
+from leobt.scenario import CameraSpec, TableSpec
 
 NEAR_M, FAR_M = 0.05, 5.0
 
@@ -48,14 +49,32 @@ def projection_matrix(K: np.ndarray, width: int, height: int) -> list[float]:
     return projection.T.reshape(-1).tolist()
 
 
-class Camera:
-    """Renders the scene from the scenario's camera."""
+def table_depth(K: np.ndarray, T_box_camera: np.ndarray, width: int, height: int, table: TableSpec) -> np.ndarray:
+    """(H, W) depth z of the table top z = 0 along each pixel's ray, 0 off the table's footprint."""
+    u, v = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
+    rays = np.stack([(u - K[0, 2]) / K[0, 0], (v - K[1, 2]) / K[1, 1], np.ones_like(u)], axis=-1)  # z = 1
+    rotation, origin = T_box_camera[:3, :3], T_box_camera[:3, 3]
+    directions = rays @ rotation.T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        depth = -origin[2] / directions[..., 2]
+    hits = origin[:2] + depth[..., None] * directions[..., :2]
+    c, s = np.cos(table.yaw_rad), np.sin(table.yaw_rad)
+    relative = hits - np.asarray(table.center_xy_m)
+    local = np.stack([c * relative[..., 0] + s * relative[..., 1], -s * relative[..., 0] + c * relative[..., 1]], axis=-1)
+    on_table = (np.abs(local) <= np.asarray(table.size_xy_m) / 2).all(axis=-1) & (depth > 0)
+    return np.where(on_table, depth, 0.0)
 
-    def __init__(self, client: int, spec: CameraSpec) -> None:
+
+class Camera:
+    """Renders the scene from the scenario's camera; the table top comes from :func:`table_depth`."""
+
+    def __init__(self, client: int, spec: CameraSpec, table: TableSpec, table_body: int) -> None:
         self.client, self.spec = client, spec
         self.K, self.T_box_camera = spec.K, spec.T_box_camera
         self._view = view_matrix(self.T_box_camera)
         self._projection = projection_matrix(self.K, spec.width, spec.height)
+        self._table_depth = table_depth(self.K, self.T_box_camera, spec.width, spec.height, table)
+        self._table_body = table_body
 
     def render(self) -> Render:
         """Ideal depth, colour and segmentation from PyBullet's CPU renderer."""
@@ -66,6 +85,10 @@ class Camera:
         )
         buffer = np.reshape(depth_buffer, (height, width))
         depth = FAR_M * NEAR_M / (FAR_M - (FAR_M - NEAR_M) * buffer)
-        depth[buffer >= 1.0] = 0.0  # nothing rendered: no return
         rgb = np.reshape(rgba, (height, width, 4))[:, :, :3].astype(np.uint8)
-        return Render(depth, rgb, np.reshape(segmentation, (height, width)))
+        body_ids = np.reshape(segmentation, (height, width)).copy()
+        background = buffer >= 1.0
+        depth[background] = self._table_depth[background]  # 0 (no return) beyond the table
+        rgb[background] = np.where(self._table_depth[background, None] > 0, TABLE_RGB, 0)
+        body_ids[background & (self._table_depth > 0)] = self._table_body
+        return Render(depth, rgb, body_ids)

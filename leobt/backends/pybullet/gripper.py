@@ -21,8 +21,8 @@ from leobt.geometry.pose import Pose4
 
 FINGER_THICKNESS_M = 0.008
 PALM_HEIGHT_M = 0.03
-GRIPPER_MASS_KG = 0.4
-DRIVE_FORCE_N = 60.0
+GRIPPER_MASS_KG = 0.1
+DRIVE_FORCE_N = 20.0
 FINGER_FORCE_N = 40.0
 CLOSING_TIME_S = 0.25
 RELEASE_RAMP_S = 0.3
@@ -83,7 +83,7 @@ class Gripper:
         self.closed = False
         self.grasp: int | None = None
         self.grasped_segment: int | None = None
-        self.set_fingers(0.0)
+        self.set_fingers(geometry.jaws.opening_m)
 
     def move_to(self, pose: np.ndarray) -> None:
         """Move the drive constraint's target to [x, y, z, θ]."""

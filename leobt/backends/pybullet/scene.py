@@ -11,26 +11,37 @@ from leobt.backends.sim.guards import Slab, box_walls
 from leobt.scenario import Scenario
 
 
-def _static_box(client: int, lower, upper, color, yaw: float = 0.0, centre=None, friction: float = 0.8) -> int:
+def _static_box(client: int, lower, upper, color, yaw: float = 0.0, centre=None, friction: float = 0.8,
+                visible: bool = True) -> int:
     half = [(u - l) / 2 for l, u in zip(lower, upper)]
     centre = centre or [(u + l) / 2 for l, u in zip(lower, upper)]
     collision = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client)
-    visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=color, physicsClientId=client)
+    if visible:
+        visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=color, physicsClientId=client)
+    else:  # without a visual shape PyBullet would draw the collision box; give it a speck inside
+        visual = p.createVisualShape(p.GEOM_BOX, halfExtents=[1e-4] * 3, rgbaColor=color, physicsClientId=client)
     body = p.createMultiBody(0.0, collision, visual, basePosition=centre,
                              baseOrientation=Rotation.from_euler("z", yaw).as_quat().tolist(), physicsClientId=client)
     p.changeDynamics(body, -1, lateralFriction=friction, physicsClientId=client)
     return body
 
 
-def build_table(client: int, scenario: Scenario, friction: float) -> int:
-    """The table top at z = 0, ``thickness`` deep, at the scenario's centre and yaw."""
+TABLE_RGB = (140, 115, 90)
+
+
+def build_table(client: int, scenario: Scenario, friction: float, visible: bool) -> int:
+    """The table top at z = 0, ``thickness`` deep, at the scenario's centre and yaw.
+
+    Headless, it has no visual shape: the camera draws its top analytically (a plane), since
+    PyBullet's CPU renderer spends ~45 ms shading a box that fills a 640 x 480 view.
+    """
     table = scenario.table
     cx, cy = table.center_xy_m
     sx, sy = table.size_xy_m
     lower = [cx - sx / 2, cy - sy / 2, -table.thickness_m]
     upper = [cx + sx / 2, cy + sy / 2, 0.0]
-    return _static_box(client, lower, upper, (0.55, 0.45, 0.35, 1), yaw=table.yaw_rad,
-                       centre=[cx, cy, -table.thickness_m / 2], friction=friction)
+    return _static_box(client, lower, upper, tuple(v / 255 for v in TABLE_RGB) + (1.0,), yaw=table.yaw_rad,
+                       centre=[cx, cy, -table.thickness_m / 2], friction=friction, visible=visible)
 
 
 def build_walls(client: int, scenario: Scenario, friction: float) -> tuple[tuple[Slab, ...], list[int]]:

@@ -1,0 +1,105 @@
+"""Grasp, lift, follow, release, press, spring back: the rod behaves like a held foam rod."""
+
+import numpy as np
+from leobt.arms import Arm
+from leobt.backends.base import CommandState
+from leobt.motion.polyline import distance_to_polyline
+
+from pybullet_scenes import finish, grasp_at, gripper, move, settle
+
+OK = CommandState.SUCCEEDED
+
+
+def _middle(backend) -> np.ndarray:
+    line = backend.true_centreline()
+    return line[len(line) // 2]
+
+
+def test_a_grasped_rod_lifts_and_follows_the_gripper(make_backend):
+    backend = make_backend("PEF-360")
+    middle = _middle(backend)
+    assert grasp_at(backend, Arm.RIGHT, middle).state is OK
+    assert backend.holding(Arm.RIGHT) and backend.gripper_closed(Arm.RIGHT)
+    goal = np.array([middle[0] - 0.08, middle[1] + 0.05, 0.20, 0.4])
+    assert move(backend, Arm.RIGHT, goal).state is OK
+    settle(backend, 0.5)
+    line = backend.true_centreline()
+    # The held point is where the gripper is; the whole rod is off the table.
+    assert np.linalg.norm(line[len(line) // 2] - goal[:3]) < 0.005
+    assert line[:, 2].min() > 0.15
+    # The rod turned with the gripper: its chord is at the gripper's yaw.
+    chord = line[-1] - line[0]
+    assert abs(abs(np.cos(np.arctan2(chord[1], chord[0]) - goal[3])) - 1.0) < 0.01
+
+
+def test_a_released_rod_falls_back_onto_the_table(make_backend):
+    backend = make_backend("PEF-360")
+    middle = _middle(backend)
+    assert grasp_at(backend, Arm.LEFT, middle).state is OK
+    assert move(backend, Arm.LEFT, [middle[0], middle[1], 0.15, 0.0]).state is OK
+    assert gripper(backend, Arm.LEFT, close=False).state is OK
+    assert not backend.holding(Arm.LEFT) and not backend.gripper_closed(Arm.LEFT)
+    settle(backend, 1.5)
+    line = backend.true_centreline()
+    radius = backend.scenario.leo.width_m / 2
+    assert np.allclose(line[:, 2], radius, atol=0.003)
+    assert backend.fault() is None
+
+
+def test_closing_on_nothing_fails_with_where(make_backend):
+    backend = make_backend("PEF-360")
+    assert move(backend, Arm.LEFT, [-0.1, 0.05, 0.1, 0.0]).state is OK
+    status = gripper(backend, Arm.LEFT, close=True)
+    assert status.state is CommandState.FAILED
+    assert "closed on nothing at [-100, 50, 100] mm" in status.reason
+    assert backend.gripper_closed(Arm.LEFT) and not backend.holding(Arm.LEFT)
+
+
+def _drag_middle_aside(backend, press: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Optionally press the rod near its −x end with the closed left gripper, then drag the
+    rod's middle 60 mm aside on the table with the right one; the spot near the end, before and after."""
+    radius = backend.scenario.leo.width_m / 2
+    line = backend.true_centreline()
+    middle, spot = line[len(line) // 2], line[-2]
+    if press:
+        assert move(backend, Arm.LEFT, [spot[0], spot[1], 0.12, 0.0]).state is OK
+        assert gripper(backend, Arm.LEFT, close=True).state is CommandState.FAILED  # closed on nothing
+        assert move(backend, Arm.LEFT, [spot[0], spot[1], 2 * radius, 0.0]).state is OK
+    assert grasp_at(backend, Arm.RIGHT, middle).state is OK
+    assert move(backend, Arm.RIGHT, [middle[0], middle[1] - 0.06, radius + 0.01, 0.0]).state is OK
+    settle(backend, 0.5)
+    assert backend.fault() is None
+    return spot, backend.true_centreline()
+
+
+def test_a_pressed_rod_stays_where_it_is_pressed(make_backend):
+    backend = make_backend("PEF-360")
+    spot, pressed = _drag_middle_aside(backend, press=True)
+    _, free = _drag_middle_aside(make_backend("PEF-360"), press=False)
+    under = np.array([spot])
+    # Unpressed, the drag pulls the whole rod along; pressed, the rod still runs under the
+    # presser (within a quarter of its width: it may turn about the presser's small patch).
+    assert distance_to_polyline(under, free)[0] > 0.02
+    assert distance_to_polyline(under, pressed)[0] < backend.scenario.leo.width_m / 4
+
+
+def test_a_rod_bent_by_hand_springs_back_when_released(make_backend):
+    backend = make_backend("PUF-360")
+    line = backend.true_centreline()
+    held = line[len(line) // 2]
+    # The left arm holds the rod in the air by its middle, where it droops to rest.
+    assert grasp_at(backend, Arm.LEFT, held).state is OK
+    assert move(backend, Arm.LEFT, [held[0], held[1], 0.30, 0.0]).state is OK
+    settle(backend, 1.0)
+    rest = backend.true_centreline()
+    # The right arm takes the +x end and bends it up and sideways, then lets go.
+    tip = rest[1]
+    assert grasp_at(backend, Arm.RIGHT, tip).state is OK
+    assert move(backend, Arm.RIGHT, [tip[0] - 0.02, tip[1] + 0.08, 0.33, 0.0]).state is OK
+    bent = backend.true_centreline()
+    assert np.linalg.norm(bent[0] - rest[0]) > 0.05
+    assert gripper(backend, Arm.RIGHT, close=False).state is OK
+    assert move(backend, Arm.RIGHT, [tip[0] - 0.02, tip[1] + 0.08, 0.45, 0.0]).state is OK
+    settle(backend, 2.0)
+    back = backend.true_centreline()
+    assert np.linalg.norm(back[0] - rest[0]) < 0.01
