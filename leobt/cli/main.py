@@ -19,6 +19,7 @@ COMMANDS: dict[str, str] = {
     "template": "leobt.cli.template",
     "run": "leobt.cli.run",
     "replay": "leobt.cli.replay",
+    "bench": "leobt.cli.bench",
     "perceive": "leobt.cli.perceive",
     "validate": "leobt.cli.validate",
     "nodes": "leobt.cli.nodes",

@@ -1,0 +1,48 @@
+"""``leobt bench``: the paper's 13 objects x 2 boxes over seeds, in parallel worker processes."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+from leobt.bench.matrix import run_matrix, write_results
+from leobt.catalog import PAPER_BOXES, PAPER_OBJECTS, parse_box, parse_object
+from leobt.errors import LeobtError
+
+HELP = "run the paper's experiment matrix (objects x boxes x seeds) and write tables beside the paper's"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--objects", nargs="+", default=list(PAPER_OBJECTS), help="object specs (default: the paper's 13)")
+    parser.add_argument("--boxes", nargs="+", default=list(PAPER_BOXES), help="box specs (default: the paper's 2)")
+    parser.add_argument("--seeds", type=int, default=10, help="seeds per combination (default 10, as the paper's 10 trials)")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="parallel worker processes (default: cores)")
+    parser.add_argument("--out", type=Path, default=Path("runs/bench"), help="output folder (default runs/bench)")
+    parser.add_argument("--tree", type=Path, default=Path("trees/pack.yaml"), help="the tree (default trees/pack.yaml)")
+    parser.add_argument("--backend", default="pybullet", help="pybullet (default) or mujoco")
+    parser.add_argument("--max-sim-time", type=float, default=600.0, metavar="S", help="per-run budget of simulated seconds")
+
+
+def run(args: argparse.Namespace) -> int:
+    for spec in args.objects:
+        parse_object(spec)
+    for spec in args.boxes:
+        parse_box(spec)
+    if args.seeds < 1 or args.workers < 1:
+        raise LeobtError("--seeds and --workers must be at least 1")
+    if not args.tree.is_file():
+        raise LeobtError(f"{args.tree}: no such tree file")
+    result = run_matrix(args.objects, args.boxes, args.seeds, args.workers, args.out, args.tree,
+                        args.backend, args.max_sim_time)
+    command = (
+        f"leobt bench --objects {' '.join(args.objects)} --boxes {' '.join(args.boxes)} --seeds {args.seeds} "
+        f"--workers {args.workers} --backend {args.backend} --tree {args.tree} --out {args.out}"
+    )
+    write_results(result, args.out, command)
+    print(f"wrote {args.out / 'bench.md'} and {args.out / 'bench.json'}")
+    rows = result["rows"]
+    packed = sum(r["successes"] for r in rows)
+    total = sum(r["runs"] for r in rows)
+    print(f"packed {packed}/{total} runs; {len(result['refused'])} combinations refused (over capacity)")
+    return 0
