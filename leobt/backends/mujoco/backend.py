@@ -187,7 +187,7 @@ class MuJoCoBackend:
             state.trajectory_start_s = self.time()
         elif not state.motion_command:
             state.gap_target_m = None
-        state.status = CommandStatus(CommandState.FAILED, f"halted at t = {self.time():.3f} s")
+        state.status = CommandStatus(CommandState.FAILED, f"{arm.value} arm halted at t = {self.time():.3f} s")
 
     def pose(self, arm: Arm) -> Pose4:
         """The measured tool pose: where the drive got the gripper (on the object when pressing)."""
@@ -215,7 +215,10 @@ class MuJoCoBackend:
 
     def step(self) -> None:
         """One control period: ``substeps`` physics steps with the tools on their trajectories."""
-        if self._fault is not None or self._closed:
+        if self._closed:
+            raise RuntimeError("the MuJoCo backend is closed")
+        if self._fault is not None:  # the clock runs on, the cell stands still
+            self._physics_steps += self.options.substeps
             return
         for _ in range(self.options.substeps):
             for arm in Arm:
@@ -383,14 +386,15 @@ class MuJoCoBackend:
         )
 
     def _gripper_collision(self) -> str | None:
-        """A message when a gripper is driven into the table or a box wall."""
+        """A message when a gripper is driven into the table, a box wall or the other gripper."""
         reach = self.box.height_m + self.gripper.reach_below_m + GRIPPER_PENETRATION_M
         from_to = np.zeros(6)
         for arm in Arm:
-            if self._arms[arm].pose[2] > reach:
-                continue
+            obstacles = {g: f"{arm.other.value} gripper" for g in self._gripper_geoms[arm.other]} if arm is Arm.LEFT else {}
+            if self._arms[arm].pose[2] <= reach:
+                obstacles.update(self._obstacles)
             for geom in self._gripper_geoms[arm]:
-                for obstacle, name in self._obstacles.items():
+                for obstacle, name in obstacles.items():
                     distance = mujoco.mj_geomDistance(self.model, self.data, geom, obstacle, 0.01, from_to)
                     if distance < -GRIPPER_PENETRATION_M:
                         return (

@@ -15,9 +15,9 @@ from leobt.motion import point_to_point
 def assert_everything_fails_after(sim: MuJoCoBackend, words: str) -> None:
     fault = sim.fault()
     assert fault is not None and words in fault.message
-    clock = sim.time()
+    nodes = sim.true_centreline()
     sim.step()
-    assert sim.time() == clock  # a faulted simulation stands still
+    assert np.array_equal(sim.true_centreline(), nodes)  # a faulted simulation stands still
     sim.start_gripper(Arm.RIGHT, True)
     assert sim.command_status(Arm.RIGHT).state is CommandState.FAILED
     assert fault.message in sim.command_status(Arm.RIGHT).reason
@@ -50,6 +50,14 @@ def test_an_exploding_rod_faults(backend):
     backend.data.qvel[backend._chain.dof_addresses[0] + 2] = 30.0  # the first segment thrown up at 30 m/s
     backend.step()
     assert_everything_fails_after(backend, "exploded")
+
+
+def test_grippers_driven_into_each_other_fault(backend):
+    assert move(backend, Arm.LEFT, [-0.02, 0.0, 0.15, 0.0]).state is CommandState.SUCCEEDED
+    status = move(backend, Arm.RIGHT, [0.01, 0.0, 0.15, 0.0])  # palms 40 mm long: 10 mm overlap
+    assert status.state is CommandState.FAILED
+    assert "left gripper" in status.reason and "into the right gripper" in status.reason
+    assert_everything_fails_after(backend, "gripper")
 
 
 def test_nan_in_the_rod_faults():
