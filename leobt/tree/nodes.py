@@ -20,6 +20,7 @@ from leobt.behaviors.observe import BuildTemplate, Observe
 from leobt.behaviors.references import PlanReferences
 from leobt.behaviors.roles import ActiveIsNearest, ChooseActiveArm, SwapRoles
 from leobt.behaviors.timeout import Timeout
+from leobt.errors import did_you_mean
 from leobt.tree.params import Param
 from leobt.tree.registry import NodeType, register
 from leobt.tree.spec import NodeSpec
@@ -68,8 +69,6 @@ def _parallel_rules(params: Mapping[str, Any], child_names: list[str]) -> list[s
         return ["policy 'selected' needs 'selected': the names of the children that must succeed"]
     if params["policy"] != "selected" and selected:
         return [f"'selected' only applies to policy 'selected', not {params['policy']!r}"]
-    from leobt.errors import did_you_mean
-
     return [
         f"selected child {name!r} is not a child here{did_you_mean(name, child_names)}; children: {', '.join(child_names)}"
         for name in selected
