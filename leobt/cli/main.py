@@ -49,7 +49,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.run(args))
     except LeobtError as error:
-        print(f"leobt {args.command}: error: {error}", file=sys.stderr)
+        for line in str(error).splitlines() or [type(error).__name__]:
+            print(f"leobt {args.command}: error: {line}", file=sys.stderr)
         return error.exit_code
     except KeyboardInterrupt:
         print(f"leobt {args.command}: interrupted", file=sys.stderr)

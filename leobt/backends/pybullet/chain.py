@@ -46,6 +46,12 @@ def _frames_along(nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return base, angles
 
 
+def _x_axes(quaternions: np.ndarray) -> np.ndarray:
+    """The x-axes of (n, 4) [x, y, z, w] quaternions; NaN stays NaN (the guards report it)."""
+    x, y, z, w = quaternions.T
+    return np.column_stack([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)])
+
+
 class RodChain:
     """A discrete elastic rod in a PyBullet world: build it, apply its springs, read its state."""
 
@@ -164,7 +170,7 @@ class RodChain:
         links = p.getLinkStates(self.body, self.segment_links[1:], computeLinkVelocity=1, physicsClientId=c)
         positions = [base_position] + [s[0] for s in links]
         orientations = [base_orientation] + [s[1] for s in links]
-        axes = Rotation.from_quat(orientations).apply([1.0, 0.0, 0.0])
+        axes = _x_axes(np.array(orientations))
         linear = [base_linear] + [s[6] for s in links]
         angular = [base_angular] + [s[7] for s in links]
         return np.array(positions), axes, np.array(linear), np.array(angular)
