@@ -59,9 +59,11 @@ class _ArmState:
 
 @dataclass(frozen=True)
 class CameraTruth:
-    """What the last frame really showed: the object's pixels and its true centre line."""
+    """What the last frame really showed: the object's pixels, the ideal depth (no noise, 0 where
+    nothing is), and the object's true centre line."""
 
     object_mask: np.ndarray
+    depth_m: np.ndarray
     centreline: np.ndarray
 
 
@@ -201,7 +203,8 @@ class PyBulletBackend:
         """The ground truth of the last captured frame: the object's mask and centre line."""
         if self._last_render is None:
             self.capture()
-        return CameraTruth(self._last_render.body_ids == self.object.body, self.true_centreline())
+        render = self._last_render
+        return CameraTruth(render.body_ids == self.object.body, render.depth_m, self.true_centreline())
 
     def save_frame(self, path: str | Path) -> DepthFrame:
         """Capture a frame and write it as the ``.npz`` that ``leobt perceive`` reads."""
@@ -292,7 +295,7 @@ class PyBulletBackend:
             others = {**obstacles, **{s.gripper.body: f"the {a.value} gripper" for a, s in arms if a is not arm}}
             for body, what in others.items():
                 for contact in p.getContactPoints(state.gripper.body, body, physicsClientId=self.client):
-                    if contact[8] < -0.001:
+                    if contact[8] < 0.0 or contact[9] > 0.0:  # touching: penetrating or pushing
                         return f"the {arm.value} gripper collided with {what} at {_mm(contact[5])}"
         return None
 

@@ -1,0 +1,87 @@
+"""Every guard fires on a provoked fault, and the fault fails every command with what and when."""
+
+import numpy as np
+import pybullet as p
+
+from leobt.arms import Arm
+from leobt.backends.base import CommandState
+from leobt.motion import point_to_point
+from leobt.scenario import StartSpec
+
+from pybullet_scenes import finish, move
+
+
+def _fault_after_one_step(backend) -> str:
+    backend.step()
+    fault = backend.fault()
+    assert fault is not None
+    assert f"at t = {backend.time():.3f} s" in str(fault)
+    return fault.message
+
+
+def test_a_quiet_scene_raises_no_fault(make_backend):
+    backend = make_backend()
+    for _ in range(30):
+        backend.step()
+    assert backend.fault() is None
+
+
+def test_nan_in_the_object(make_backend):
+    backend = make_backend()
+    p.resetBaseVelocity(backend.object.body, [float("nan"), 0.0, 0.0], [0.0, 0.0, 0.0], physicsClientId=backend.client)
+    assert "not finite" in _fault_after_one_step(backend)
+
+
+def _make_springs_unstable(backend) -> None:
+    """Springs 10⁴ times too stiff for the step: the explicit integration blows up, as it would
+    at too long a step."""
+    backend.object.stiffness = backend.object.stiffness * 1e4
+    backend.object.apply_springs()
+    p.resetJointState(backend.object.body, 0, 0.3, 0.0, physicsClientId=backend.client)
+
+
+def test_an_exploding_object(make_backend):
+    backend = make_backend()
+    _make_springs_unstable(backend)
+    message = _step_until_fault(backend, 0.5)
+    assert "exploded" in message or "not finite" in message
+
+
+def _step_until_fault(backend, seconds: float) -> str:
+    end = backend.time() + seconds
+    while backend.fault() is None and backend.time() < end:
+        backend.step()
+    assert backend.fault() is not None
+    return backend.fault().message
+
+
+def test_the_object_through_the_table(make_backend):
+    # A missed contact: the rod no longer collides with the table and sinks into it.
+    backend = make_backend()
+    for link in [-1, *backend.object.joints]:
+        p.setCollisionFilterPair(backend.object.body, backend.table, link, -1, 0, physicsClientId=backend.client)
+    assert "into the table" in _step_until_fault(backend, 1.0)
+
+
+def test_the_object_through_a_box_wall(make_backend):
+    # The rod starts straddling the box's −y wall, half inside the box.
+    backend = make_backend(start=StartSpec(shape="points", points_m=((0.0, 0.0), (0.0, -0.30))))
+    assert "−y wall" in _fault_after_one_step(backend)
+
+
+def test_a_gripper_driven_into_the_table(make_backend):
+    backend = make_backend()
+    assert move(backend, Arm.LEFT, [-0.3, 0.2, 0.05, 0.0]).state is CommandState.SUCCEEDED
+    backend.start_motion(Arm.LEFT, point_to_point(backend.pose(Arm.LEFT).as_array(), np.array([-0.3, 0.2, -0.03, 0.0])))
+    status = finish(backend, Arm.LEFT)
+    assert status.state is CommandState.FAILED
+    assert "left gripper collided with the table" in status.reason
+
+
+def test_after_a_fault_every_command_fails_with_it(make_backend):
+    backend = make_backend()
+    p.resetBaseVelocity(backend.object.body, [float("nan"), 0.0, 0.0], [0.0, 0.0, 0.0], physicsClientId=backend.client)
+    backend.step()
+    backend.start_gripper(Arm.RIGHT, close=True)
+    status = backend.command_status(Arm.RIGHT)
+    assert status.state is CommandState.FAILED and "not finite" in status.reason
