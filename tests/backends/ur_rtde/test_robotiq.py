@@ -1,6 +1,7 @@
 """The Robotiq 2F driver against a loopback test-double server speaking the URCap protocol."""
 
 import socket
+import time
 
 import pytest
 
@@ -101,7 +102,8 @@ def test_the_backend_drives_each_arms_robotiq_and_reports_the_grasp(server, scen
     try:
         for arm in Arm:
             backend.start_gripper(arm, True)
-        for _ in range(200):
+        deadline = time.monotonic() + 20.0  # generous: the fake servers answer on a loaded CI machine too
+        while time.monotonic() < deadline:
             backend.step()
             if all(backend.command_status(arm).state is CommandState.SUCCEEDED for arm in Arm):
                 break
