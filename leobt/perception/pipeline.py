@@ -70,7 +70,7 @@ def _distance_to_box(points_xy: np.ndarray, box: Box) -> np.ndarray:
 
 
 def _skeleton(
-    down: np.ndarray, raw: np.ndarray, raw_voxel: np.ndarray, footprint: np.ndarray, config: PerceptionConfig
+    down: np.ndarray, raw: np.ndarray, raw_voxel: np.ndarray, footprint: np.ndarray, camera_xy: np.ndarray, config: PerceptionConfig
 ) -> tuple[Skeleton | None, str]:
     """(Skeleton or None, why polar does not fit) for the outside part."""
     unfit = ""
@@ -79,14 +79,14 @@ def _skeleton(
         unfit = polar_fit(down, down_section, empty_rays, config)
         skeleton = None
         if config.method == "polar" or not unfit:
-            skeleton = from_sections(down, down_section, raw, raw_section, footprint, True, "polar", config.sampling_correction, config.skeleton_smoothing)
+            skeleton = from_sections(down, down_section, raw, raw_section, footprint, True, "polar", camera_xy, config.sampling_correction, config.skeleton_smoothing)
             if skeleton is not None and not unfit:
                 unfit = crossing_unfit(skeleton.points[1:-1, :2], config.polar_min_crossing_deg)
         if config.method == "polar" or (skeleton is not None and not unfit):
             return skeleton, unfit
     down_section = centre_line_sections(down, config)
     raw_section = np.where(raw_voxel >= 0, down_section[raw_voxel], -1)
-    skeleton = from_sections(down, down_section, raw, raw_section, footprint, False, "graph", config.sampling_correction, config.skeleton_smoothing)
+    skeleton = from_sections(down, down_section, raw, raw_section, footprint, False, "graph", camera_xy, config.sampling_correction, config.skeleton_smoothing)
     return skeleton, unfit
 
 
@@ -122,7 +122,7 @@ def perceive(frame: DepthFrame, box: Box, config: PerceptionConfig = PerceptionC
 
     out = ~down_inside
     remap = np.where(out, np.cumsum(out) - 1, -1)  # raw points outside whose voxel is inside: −1
-    skeleton, unfit = _skeleton(down[out], points[~inside], remap[voxel[~inside]], footprint[~inside], config)
+    skeleton, unfit = _skeleton(down[out], points[~inside], remap[voxel[~inside]], footprint[~inside], frame.camera_position[:2], config)
     if skeleton is None or len(skeleton.points) < config.min_sections + 2:
         return Perception(False, "too few object points outside the box to form a skeleton", polar_unfit=unfit, **split)
     first, last = skeleton.points[0, :2], skeleton.points[-1, :2]

@@ -43,7 +43,7 @@ class Skeleton:
     def width_m(self) -> float:
         """d_O: the mean section width, the two end sections left out when there are others."""
         inner = self.widths[1:-1] if len(self.widths) > 2 else self.widths
-        return float(np.mean(inner))
+        return float(np.median(inner))
 
     def reversed(self) -> Skeleton:
         return replace(self, points=self.points[::-1], inner=self.inner[::-1], outer=self.outer[::-1], widths=self.widths[::-1])
@@ -70,6 +70,33 @@ def smooth_polyline(points: np.ndarray, passes: int) -> np.ndarray:
     return points
 
 
+def section_widths(across: np.ndarray, z: np.ndarray, sections: np.ndarray, count: int, facing: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(ridge, width) of each section from its raw points' signed offsets ``across`` the
+    skeleton and heights ``z``; ``facing`` (±1) is the side of each section turned to the camera.
+
+    The far side of a rod is hidden (a circle shows its far half only down to the silhouette,
+    r·cos α from the axis), the near side is seen to its extreme, and a rod lying on its
+    support is symmetric about the vertical plane through its top ridge. So the ridge is the
+    midpoint of the points within a quarter of the half-width of the top (they span ±0.7 r on a
+    circle, the whole face on a square, and lie above the hidden part for views up to 48° off
+    the vertical), and d_O = 2 × (near extreme − ridge).
+    """
+    t = across * facing[sections]
+    low = np.full(count, np.inf)
+    high = np.full(count, -np.inf)
+    top = np.full(count, -np.inf)
+    np.minimum.at(low, sections, t)
+    np.maximum.at(high, sections, t)
+    np.maximum.at(top, sections, z)
+    band = z >= top[sections] - (high - low)[sections] / 8
+    band_low = np.full(count, np.inf)
+    band_high = np.full(count, -np.inf)
+    np.minimum.at(band_low, sections[band], t[band])
+    np.maximum.at(band_high, sections[band], t[band])
+    ridge = (band_low + band_high) / 2
+    return ridge * facing, 2 * (high - ridge)
+
+
 def from_sections(
     down: np.ndarray,
     down_section: np.ndarray,
@@ -78,6 +105,7 @@ def from_sections(
     footprint_m: np.ndarray,
     radial: bool,
     method: str,
+    camera_xy: np.ndarray,
     sampling_correction: bool = True,
     smoothing: int = 2,
 ) -> Skeleton | None:
@@ -125,15 +153,11 @@ def from_sections(
     tangent /= np.maximum(np.linalg.norm(tangent, axis=1, keepdims=True), 1e-12)
     normal = np.column_stack([-tangent[:, 1], tangent[:, 0]])
 
-    if radial:
-        across = np.linalg.norm(r_pts[:, :2], axis=1)
-    else:
-        across = np.sum((r_pts[:, :2] - centres[r_sec, :2]) * normal[r_sec], axis=1)
-    lo, hi = _group_extremes(across, r_sec, n)
+    across = np.sum((r_pts[:, :2] - centres[r_sec, :2]) * normal[r_sec], axis=1)
+    lo, hi = _group_extremes(np.linalg.norm(r_pts[:, :2], axis=1) if radial else across, r_sec, n)
     inner, outer = r_pts[lo], r_pts[hi]
-    widths = np.abs(np.sum((outer[:, :2] - inner[:, :2]) * normal, axis=1))
-    if sampling_correction:
-        widths += (r_fp[lo] + r_fp[hi]) / 4
+    facing = np.where(np.sum((camera_xy - centres[:, :2]) * normal, axis=1) >= 0, 1.0, -1.0)
+    _, widths = section_widths(across, r_pts[:, 2], r_sec, n, facing)
 
     half_pixel = r_fp.mean() / 2 if sampling_correction else 0.0
     start, end = centres[0].copy(), centres[-1].copy()
