@@ -7,4 +7,4 @@ root:
     children:
       - movement: {arm: active, gripper: open, primitive: hover, target: grasp}
       - movement: {arm: active, gripper: open, primitive: approach, target: grasp}
-      - movement: {arm: active, gripper: close, primitive: leave}
+      - movement: {arm: active, gripper: close, hold: true, primitive: leave}

@@ -4,7 +4,7 @@ Motion is asynchronous, as the paper's transition function T: a behavior starts 
 an arm (a trajectory or a gripper change), polls :meth:`Backend.command_status` each tick
 (RUNNING, then SUCCEEDED once the arm completed it, or FAILED with a reason when the backend
 refused or faulted), and calls :meth:`Backend.halt` when it is preempted. Starting a command
-never raises for a refusal (an unreachable pose, a closed gripper holding nothing): the refusal
+never raises for a refusal (an unreachable pose, a motion into a wall): the refusal
 is the FAILED status of that command, so the tree can explain it.
 
 :meth:`Backend.step` advances the cell by one control period: a simulator steps its physics in
@@ -81,7 +81,11 @@ class Backend(Protocol):
         """Start following a time-parameterized trajectory; progress through command_status."""
 
     def start_gripper(self, arm: Arm, close: bool) -> None:
-        """Start closing (grasping what lies between the jaws) or opening (releasing)."""
+        """Start closing (grasping what lies between the jaws) or opening (releasing).
+
+        Closing with nothing between the jaws still succeeds (the assistant presses with a closed
+        gripper); ``holding`` says whether the object was caught, and a grasp checks it.
+        """
 
     def command_status(self, arm: Arm) -> CommandStatus:
         """The state of the arm's last command."""

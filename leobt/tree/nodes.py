@@ -134,11 +134,12 @@ register(NodeType("failure", "action", "Always FAILURE.", (), lambda spec, child
 # -- primitives ---------------------------------------------------------------------------
 
 ROLE_KEYS = ("/active", "/assistant")
+HOLD = Param("hold", "boolean", "with Close: a grasp, failing if the jaws closed on nothing (else Close just closes)", False)
 for close in (False, True):
     register(NodeType(
         "close" if close else "open", "action",
-        f"Gripper primitive {'Close: grasp what lies between the jaws' if close else 'Open: release the object'}.",
-        (ARM,),
+        f"Gripper primitive {'Close (with hold: grasp what lies between the jaws, or fail)' if close else 'Open: release the object'}.",
+        (ARM, HOLD) if close else (ARM,),
         lambda spec, children, close=close: Gripper(name=spec.name, remap=spec.remap, close=close, **spec.params),
         keys=ROLE_KEYS,
         needs=GRIPPER,
@@ -183,7 +184,8 @@ def _build_movement(spec: NodeSpec, children: list[Behaviour]) -> Behaviour:
     params, remap = spec.params, spec.remap
     steps: list[Behaviour] = []
     if params["gripper"] != "keep":
-        steps.append(Gripper(name=params["gripper"], arm=params["arm"], close=params["gripper"] == "close", remap=remap))
+        close = params["gripper"] == "close"
+        steps.append(Gripper(name=params["gripper"], arm=params["arm"], close=close, hold=close and params["hold"], remap=remap))
     primitive = params["primitive"]
     options: dict[str, Any] = {"arm": params["arm"]}
     if primitive in TARGETED:
@@ -207,6 +209,7 @@ register(NodeType(
         Param("gripper", "choice", "G: the gripper primitive first (keep: leave the gripper as it is)", choices=("open", "close", "keep")),
         Param("primitive", "choice", "A: the end-effector primitive", choices=PRIMITIVES),
         Param("target", "choice", "the reference point of hover, approach and fix", None, choices=("grasp", "place", "fix"), nullable=True),
+        HOLD,
         DELTA_H,
         DELTA_F,
     ),

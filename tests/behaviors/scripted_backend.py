@@ -63,6 +63,7 @@ class ScriptedBackend:
         self.commands: dict[Arm, _Command | None] = {arm: None for arm in Arm}
         self.poses = {spec.arm: spec.home for spec in self.scenario.arm_specs()}
         self.closed = {arm: False for arm in Arm}
+        self.object_between_jaws = {arm: True for arm in Arm}  # what a closing gripper would catch
         self.clock = 0.0
         self.captures = 0
 
@@ -114,7 +115,7 @@ class ScriptedBackend:
         return self.closed[arm]
 
     def holding(self, arm: Arm) -> bool:
-        return self.closed[arm]
+        return self.closed[arm] and self.object_between_jaws[arm]
 
     def capture(self) -> DepthFrame:
         self.calls.append(("capture", None, ""))

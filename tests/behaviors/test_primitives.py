@@ -176,3 +176,22 @@ def test_an_impossible_plan_is_a_failure_naming_the_motion_error(scenario, tmp_p
     assert tree.root.status.name == F
     assert "finite" in tree.root.feedback_message
     assert backend.calls == []
+
+
+def test_close_with_hold_is_a_grasp_that_fails_on_nothing(scenario, tmp_path):
+    backend = ScriptedBackend(scenario)
+    backend.object_between_jaws[Arm.LEFT] = False
+    tree = tree_from_yaml("root:\n  movement: {arm: left, gripper: close, hold: true, primitive: leave}\n", tmp_path, backend)
+    history = run_until_done(tree, backend)
+    assert [h["leave/close"] for h in history] == [R, R, F]
+    assert "closed on nothing" in tree.root.children[0].feedback_message
+    assert not any(call[0] == "start_motion" for call in backend.calls)  # Leave never started
+
+
+def test_close_without_hold_just_closes_on_nothing(scenario, tmp_path):
+    backend = ScriptedBackend(scenario)
+    backend.object_between_jaws[Arm.RIGHT] = False
+    tree = tree_from_yaml("root:\n  close: {arm: right}\n", tmp_path, backend)
+    history = run_until_done(tree, backend)
+    assert [h["close"] for h in history] == [R, R, S]
+    assert backend.gripper_closed(Arm.RIGHT) and not backend.holding(Arm.RIGHT)
