@@ -223,6 +223,7 @@ class MuJoCoBackend:
         for _ in range(self.options.substeps):
             for arm in Arm:
                 self._advance_arm(arm, self.options.dt)
+            self._chain.apply_drag(self.model, self.data, self.options.linear_damping)
             mujoco.mj_step(self.model, self.data)
             self._physics_steps += 1
         message = self._guard()
@@ -254,14 +255,18 @@ class MuJoCoBackend:
         """Why a trajectory cannot start on this arm, or ''."""
         if self._fault is not None:
             return str(self._fault)
-        current = self._arms[arm].pose
         start = trajectory.sample(0.0).position
-        offset = float(np.linalg.norm(start[:3] - current[:3]))
-        turn = abs(math.remainder(float(start[3] - current[3]), 2 * math.pi))
-        if offset > START_TOLERANCE_M or turn > START_TOLERANCE_RAD:
+        # From where the arm is (measured: a pressing gripper stops on the object) or where it was sent.
+        gaps = []
+        for current in (self.pose(arm).as_array(), self._arms[arm].pose):
+            offset = float(np.linalg.norm(start[:3] - current[:3]))
+            turn = abs(math.remainder(float(start[3] - current[3]), 2 * math.pi))
+            gaps.append((offset, turn))
+        if all(offset > START_TOLERANCE_M or turn > START_TOLERANCE_RAD for offset, turn in gaps):
+            offset, turn = gaps[0]
             return (
                 f"the {arm.value} arm's trajectory starts at {Pose4.from_array(start)}, "
-                f"{offset * 1e3:.1f} mm and {math.degrees(turn):.1f}° from the arm at {Pose4.from_array(current)}"
+                f"{offset * 1e3:.1f} mm and {math.degrees(turn):.1f}° from the arm at {self.pose(arm)}"
             )
         if trajectory.limits is not None:
             for name in ("velocity", "acceleration", "jerk"):
@@ -363,6 +368,7 @@ class MuJoCoBackend:
 
     def _settle(self) -> None:
         for _ in range(int(round(STARTUP_SETTLE_S / self.options.dt))):
+            self._chain.apply_drag(self.model, self.data, self.options.linear_damping)
             mujoco.mj_step(self.model, self.data)
 
     def _guard(self) -> str | None:
@@ -377,6 +383,13 @@ class MuJoCoBackend:
         nodes = self._chain.nodes(self.data)
         linear, angular = self._chain.velocities(self.model, self.data)
         radius = self.rod.radius_m
+        # The guards see the object as a tube of its radius about the line they are given; its
+        # ends are rounded a radius inside the end nodes, so the line stops there.
+        inset = min(radius, self.rod.segment_length_m / 2)
+        nodes = nodes.copy()
+        for end, inner in ((0, 1), (-1, -2)):
+            direction = nodes[inner] - nodes[end]
+            nodes[end] = nodes[end] + direction / np.linalg.norm(direction) * inset
         return (
             guards.check_finite(nodes, linear, angular)
             or guards.check_table(nodes, radius, self.scenario.table, self._guard_limits)

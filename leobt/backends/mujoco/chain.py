@@ -37,17 +37,21 @@ class Chain:
         return (nodes[1:] + nodes[:-1]) / 2
 
     def velocities(self, model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
-        """(n, 3) linear velocities of the segment centres and (n, 3) angular velocities (world)."""
-        linear, angular = [], []
-        velocity = np.zeros(6)
-        for body in self.body_ids:
-            mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_BODY, body, velocity, 0)
-            angular.append(velocity[:3].copy())
-            linear.append(velocity[3:].copy())
-        linear_array, angular_array = np.array(linear), np.array(angular)
-        # mj_objectVelocity gives the body origin's velocity; move it to the segment centre.
-        half = data.xmat[self.body_ids][:, [0, 3, 6]] * (self.segment_length_m / 2)
-        return linear_array + np.cross(angular_array, half), angular_array
+        """(n, 3) linear velocities of the segment centres and (n, 3) angular velocities (world).
+
+        MuJoCo's ``cvel`` is each body's spatial velocity about its tree's centre of mass; the
+        centre of a segment (its ``xipos``) moves with v + ω × (centre − that point).
+        """
+        bodies = self.body_ids
+        angular = data.cvel[bodies, :3]
+        reference = data.subtree_com[model.body_rootid[bodies]]
+        linear = data.cvel[bodies, 3:] + np.cross(angular, data.xipos[bodies] - reference)
+        return linear, angular.copy()
+
+    def apply_drag(self, model: mujoco.MjModel, data: mujoco.MjData, rate_per_s: float) -> None:
+        """Air and internal friction as a drag force −c·m·v on every segment (PyBullet's linear damping)."""
+        linear, _ = self.velocities(model, data)
+        data.xfrc_applied[self.body_ids, :3] = -rate_per_s * model.body_mass[self.body_ids, None] * linear
 
     def place(self, model: mujoco.MjModel, data: mujoco.MjData, nodes: np.ndarray) -> None:
         """Set the chain on (n+1, 3) nodes spaced by ℓ, at rest, each segment level across."""

@@ -6,8 +6,8 @@ What the model holds, all in the box frame (table top z = 0):
 - the rod as an explicit chain: a free first segment, then one body per segment on a ball joint
   with stiffness k = E·I/ℓ and damping τ·k (MuJoCo 4 removed the composite cable). The chain is
   written straight, so the springs' rest shape is straight; the backend then sets the joints to
-  the scenario's start shape. Inner segments are capsules (boxes for a square section), the two
-  end segments flat-ended cylinders, so the rod is not a radius longer at each end. Every body
+  the scenario's start shape. Segments are capsules (boxes for a square section); the end
+  segments' caps end exactly at the object's ends, so the rod is not a radius longer there. Every body
   has an explicit ``<inertial>`` (ρ·A·ℓ), as capsule caps would otherwise add mass. Segments
   closer than their width along the chain do not collide with each other;
 - with ``arm_model: ur3``, the UR3 links as mocap capsules (leobt.backends.mujoco.ur3);
@@ -112,7 +112,13 @@ def _rod_geom(body: ET.Element, rod: RodDiscretization, k: int, contact: dict[st
     if rod.leo.section.shape is Shape.SQUARE:
         _sub(body, "geom", type_="box", size=_f(length / 2, radius, radius), pos=_f(length / 2, 0, 0), **common)
     elif k in (0, rod.segments - 1):
-        _sub(body, "geom", type_="cylinder", fromto=_f(0, 0, 0, length, 0, 0), size=_f(radius), **common)
+        # The cap ends exactly at the object's end, as the guards and the PyBullet chain model it.
+        near, far = (radius, length) if k == 0 else (0.0, length - radius)
+        if far - near > 1e-6:
+            _sub(body, "geom", type_="capsule", fromto=_f(near, 0, 0, far, 0, 0), size=_f(radius), **common)
+        else:  # a segment shorter than the radius: its end is a ball
+            _sub(body, "geom", type_="sphere", pos=_f(radius if k == 0 else length - radius, 0, 0), size=_f(radius),
+                 **common)
     else:
         _sub(body, "geom", type_="capsule", fromto=_f(0, 0, 0, length, 0, 0), size=_f(radius), **common)
 

@@ -23,8 +23,10 @@ class MuJoCoOptionError(LeobtError):
 class MuJoCoOptions:
     """Engine settings (SI units); the names shared with PyBulletOptions mean the same.
 
-    ``damping_time_s`` τ gives each rod joint a damping τ·k; ``gripper_stroke_s`` is how long
-    the fingers take from fully open to closed.
+    ``damping_time_s`` τ gives each rod joint a damping τ·k; ``linear_damping`` c (1/s) drags
+    every segment with −c·m·v, as PyBullet's option of that name: air and the foam's internal
+    friction, which keep a light rod's free end from whipping and limit its free fall to ~1 m/s;
+    ``gripper_stroke_s`` is how long the fingers take from fully open to closed.
     """
 
     dt: float = 1.0 / 300
@@ -32,6 +34,7 @@ class MuJoCoOptions:
     integrator: str = "discrete"
     segments: int = 20
     damping_time_s: float = 0.05
+    linear_damping: float = 10.0
     contact_solref: tuple[float, float] = (0.004, 1.0)
     contact_solimp: tuple[float, float, float] = (0.99, 0.999, 0.001)
     friction: float = 0.8
@@ -45,6 +48,8 @@ class MuJoCoOptions:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise MuJoCoOptionError(f"mujoco option {name!r} must be positive, got {value!r}")
+        if not (math.isfinite(self.linear_damping) and self.linear_damping >= 0):
+            raise MuJoCoOptionError(f"mujoco option 'linear_damping' must be >= 0, got {self.linear_damping!r}")
         if self.integrator not in INTEGRATORS:
             raise MuJoCoOptionError(
                 f"mujoco option 'integrator' is {self.integrator!r}; accepted: {', '.join(INTEGRATORS)}"
