@@ -50,6 +50,7 @@ class PerceptionConfig:
     polar_min_crossing_deg: float = 60.0  # rays must cross the skeleton at least this steeply
     polar_max_radial_gap_m: float = 0.02  # a gap this wide along one ray: the ray meets it twice
     skeleton_smoothing: int = 2  # passes of a [1, 2, 1]/4 filter along the ordered skeleton
+    graph_cell_m: float = 0.008  # top-view cells the geodesic graph is built on
     graph_step_m: float = 0.012  # arc length between skeleton points of the graph method
     graph_refinements: int = 1  # re-slicings across the centre line found so far
     min_sections: int = 4  # fewer skeleton sections than this is no skeleton

@@ -18,7 +18,8 @@ from scipy.sparse.csgraph import connected_components, dijkstra
 from scipy.spatial import cKDTree
 
 from leobt.perception.config import PerceptionConfig
-from leobt.perception.filtering import gaps_between
+from leobt.geometry.correspondence import cumulative_length
+from leobt.perception.filtering import gaps_between, voxel_downsample
 from leobt.perception.skeleton import smooth_polyline
 
 
@@ -39,12 +40,12 @@ def neighbour_graph(points: np.ndarray, radius_m: float, max_gap_m: float) -> co
     return coo_matrix((weight, (rows, cols)), shape=(n, n))
 
 
-def geodesic_sections(down: np.ndarray, config: PerceptionConfig, step_m: float) -> np.ndarray:
-    """Section index of each downsampled point (−1 where not reached from the main piece)."""
-    graph = neighbour_graph(down[:, :2], config.cluster_radius_m, config.max_gap_m).tocsr()
+def geodesic_sections(xy: np.ndarray, config: PerceptionConfig, step_m: float) -> np.ndarray:
+    """Section index of each top-view cell centre (−1 where not reached from the main piece)."""
+    graph = neighbour_graph(xy, max(config.cluster_radius_m, 2 * config.graph_cell_m), config.max_gap_m).tocsr()
     start = dijkstra(graph, directed=False, indices=0)
     reached = np.isfinite(start)
-    if np.count_nonzero(reached) < 0.5 * len(down):  # point 0 sat on a stray piece
+    if np.count_nonzero(reached) < 0.5 * len(xy):  # point 0 sat on a stray piece
         labels = connected_components(graph, directed=False)[1]
         seed = int(np.nonzero(labels == np.argmax(np.bincount(labels)))[0][0])
         start = dijkstra(graph, directed=False, indices=seed)
@@ -54,21 +55,24 @@ def geodesic_sections(down: np.ndarray, config: PerceptionConfig, step_m: float)
     return np.where(np.isfinite(along), np.floor(np.nan_to_num(along, posinf=0) / step_m), -1).astype(int)
 
 
-def arc_length_on(points_xy: np.ndarray, polyline_xy: np.ndarray) -> np.ndarray:
+def arc_length_on(points_xy: np.ndarray, polyline_xy: np.ndarray, step_m: float = 0.001) -> np.ndarray:
     """Arc length along a polyline of each point's nearest point on it, the two end segments
-    extended beyond the ends (so points past an end get lengths below 0 or past the end)."""
-    a, b = polyline_xy[:-1], polyline_xy[1:]
-    seg = b - a
-    seg_len2 = np.maximum(np.sum(seg * seg, axis=1), 1e-18)
-    t = np.einsum("nmk,mk->nm", points_xy[:, None, :] - a[None], seg) / seg_len2
-    low = np.zeros(len(a))
-    high = np.ones(len(a))
-    low[0], high[-1] = -np.inf, np.inf
-    t = np.clip(t, low, high)
-    nearest = a[None] + t[..., None] * seg[None]
-    j = np.argmin(np.sum((points_xy[:, None, :] - nearest) ** 2, axis=2), axis=1)
-    start = np.concatenate([[0.0], np.cumsum(np.sqrt(seg_len2))])
-    return start[j] + t[np.arange(len(points_xy)), j] * np.sqrt(seg_len2[j])
+    extended beyond the ends (so points past an end get lengths below 0 or past the end).
+
+    The polyline is resampled every ``step_m`` and each point projected on the tangent at its
+    nearest sample (one KD-tree query), which places it within step_m²/(8·curvature radius).
+    """
+    along = cumulative_length(polyline_xy)
+    s = np.linspace(0.0, along[-1], max(2, int(np.ceil(along[-1] / step_m)) + 1))
+    dense = np.column_stack([np.interp(s, along, polyline_xy[:, k]) for k in range(2)])
+    tangent = np.gradient(dense, axis=0)
+    tangent /= np.maximum(np.linalg.norm(tangent, axis=1, keepdims=True), 1e-12)
+    j = cKDTree(dense).query(points_xy)[1]
+    offset = np.sum((points_xy - dense[j]) * tangent[j], axis=1)
+    spacing = s[1] - s[0]
+    low = np.where(j == 0, -np.inf, -spacing / 2)
+    high = np.where(j == len(s) - 1, np.inf, spacing / 2)
+    return s[j] + np.clip(offset, low, high)
 
 
 def _section_means(points_xy: np.ndarray, sections: np.ndarray) -> np.ndarray:
@@ -81,25 +85,35 @@ def _section_means(points_xy: np.ndarray, sections: np.ndarray) -> np.ndarray:
 def centre_line_sections(down: np.ndarray, config: PerceptionConfig) -> np.ndarray:
     """Section index of each downsampled point along the object (−1: not part of it).
 
-    The first centre line (geodesic slices about one width long) is refined
-    ``graph_refinements`` times: slicing across the current centre line makes the sections
-    near the ends true cross-sections.
+    The geodesic stage runs on coarse top-view cells of ``graph_cell_m`` (it only needs a first
+    centre line). That line (geodesic slices about one width long) is refined
+    ``graph_refinements`` times by slicing across it; before each slicing the centres within
+    half a width of either end are left out, the line going on along its interior tangent:
+    near an end the slices fan about the corner the geodesic started from, and their means
+    lean towards it (on a wide object this swung the ends sideways by half a width).
     """
     xy_all = down[:, :2]
-    first = geodesic_sections(down, config, config.graph_step_m)
-    reached = first >= 0
-    xy = xy_all[reached]
+    cells, cell_of = voxel_downsample(np.column_stack([xy_all, np.zeros(len(xy_all))]), config.graph_cell_m)
+    cell_first = geodesic_sections(cells[:, :2], config, config.graph_step_m)
+    reached = cell_first[cell_of] >= 0
+    first = cell_first[cell_first >= 0]
+    xy, cells_xy = xy_all[reached], cells[cell_first >= 0, :2]
     # The first slices are about one object width long (top-view area over length), so that
     # their means already lie near the centre line even where the object bends.
-    cells = len(np.unique(np.floor(xy / config.voxel_m).astype(np.int64), axis=0))
-    width = cells * config.voxel_m**2 / max((first.max() + 1) * config.graph_step_m, config.graph_step_m)
+    area = len(np.unique(np.floor(xy / config.voxel_m).astype(np.int64), axis=0)) * config.voxel_m**2
+    width = area / max((first.max() + 1) * config.graph_step_m, config.graph_step_m)
     coarse = max(1, int(round(width / config.graph_step_m)))
-    sections = np.where(reached, first // coarse, -1)
+    sections, slice_m = first // coarse, coarse * config.graph_step_m
     for _ in range(config.graph_refinements + 1):
-        centres = _section_means(xy, sections[reached])
+        centres = smooth_polyline(_section_means(cells_xy, sections), config.skeleton_smoothing)
+        trim = int(np.ceil(width / 2 / slice_m))
+        if len(centres) - 2 * trim >= 2:
+            centres = centres[trim : len(centres) - trim]
         if len(centres) < 2:
-            return sections
-        along = arc_length_on(xy, smooth_polyline(centres, config.skeleton_smoothing))
-        sections = np.full(len(down), -1)
-        sections[reached] = np.floor((along - along.min()) / config.graph_step_m).astype(int)
-    return sections
+            break
+        along = arc_length_on(cells_xy, centres)
+        sections, slice_m = np.floor((along - along.min()) / config.graph_step_m).astype(int), config.graph_step_m
+    along = arc_length_on(xy, centres) if len(centres) >= 2 else np.zeros(len(xy))
+    out = np.full(len(down), -1)
+    out[reached] = np.floor((along - along.min()) / config.graph_step_m).astype(int)
+    return out

@@ -132,7 +132,7 @@ def from_sections(
     # Sections at the ends holding only a corner of the object (fewer than half the median
     # count) give poor means: they are left to the end points below.
     counts = np.bincount(d_sec, minlength=n)
-    full = np.nonzero(counts >= 0.5 * np.median(counts))[0]
+    full = np.nonzero(counts >= 0.8 * np.median(counts))[0]
     first, last = int(full[0]), int(full[-1])
     if last - first < 1:
         return None
