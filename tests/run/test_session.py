@@ -1,0 +1,117 @@
+"""A whole ``leobt run`` against the ScriptedBackend: report, plots, trace, replay, exit codes.
+
+The real simulators are run end to end in tests/run/test_simulated_packing.py; here the
+backend is scripted so the runner's own contract is checked exactly.
+"""
+
+import json
+from pathlib import Path
+
+import pytest
+from scripted_backend import Outcome, ScriptedBackend
+from test_behaviors import frames
+
+from leobt.arms import Arm
+from leobt.backends import registry
+from leobt.backends.base import Capability
+from leobt.catalog import parse_box, parse_object
+from leobt.cli.main import main
+from leobt.run.session import RunOptions, run_packing
+from leobt.run.trace import read_trace
+from leobt.scenario import Scenario
+
+TREES = Path(__file__).resolve().parents[2] / "trees"
+
+
+NO_TRUTH = frozenset(Capability) - {Capability.GROUND_TRUTH}  # a scripted cell has no true centre line
+
+
+def scripted(scenario, gui=False, frames=()):
+    """The factory the registry calls, as for any backend."""
+    return ScriptedBackend(scenario, frames=list(frames), capabilities=NO_TRUTH)
+
+
+@pytest.fixture
+def scenario():
+    return Scenario(leo=parse_object("PEF-972"), box=parse_box("270x207x80"))
+
+
+@pytest.fixture
+def scripted_registered(monkeypatch):
+    monkeypatch.setitem(registry.BUILTIN_BACKENDS, "scripted", f"{__name__}:scripted")
+    monkeypatch.setitem(registry.BUILTIN_CAPABILITIES, "scripted", NO_TRUTH)
+
+
+def test_a_run_writes_its_report_plots_and_trace(scenario, tmp_path, scripted_registered, capsys):
+    result = run_packing(RunOptions(tree=TREES / "pack.yaml", scenario=scenario, backend="scripted", out_dir=tmp_path,
+                                    backend_options={"frames": frames(scenario)}))
+    assert result.success and result.exit_code == 0
+    report = json.loads((tmp_path / "report.json").read_text())
+    for key in ("success", "cycles", "e_star_mm", "e_final_mm", "history", "length_mm", "width_mm",
+                "similarity_mean_mm", "similarity_var_mm2", "sim_time_s", "wall_time_s", "ticks", "seed", "versions"):
+        assert key in report, key
+    assert report["cycles"] == 2 and len(report["history"]) == 3  # an observation before each cycle and at the end
+    assert report["e_star_mm"] == pytest.approx(19.0)
+    assert abs(report["e_final_mm"] - 19.0) <= 0.25 * 19.0
+    assert report["history"][0]["e_in_mm"] == 0.0  # nothing packed at the start (the paper's figure)
+    assert report["length_mm"] == pytest.approx(972, rel=0.02) and report["width_mm"] == pytest.approx(38, rel=0.1)
+    assert report["similarity_mean_mm"] == pytest.approx(19.0, rel=0.15)  # the packed frame: P on the surface
+    assert report["ticks"] > 0 and report["sim_time_s"] > 0
+    for image in ("shape_difference.png", "final.png"):
+        assert (tmp_path / image).read_bytes()[:4] == b"\x89PNG"
+    trace = read_trace(tmp_path / "trace.jsonl")
+    assert trace.header["object"] == "PEF-972-38"
+    assert trace.events[-1].node == "pack" and trace.events[-1].status == "SUCCESS"
+    ticks = [e.tick for e in trace.events]
+    assert ticks == sorted(ticks) and ticks[-1] == report["ticks"]
+    assert "packed: PEF-972-38" in capsys.readouterr().err
+
+
+def test_replay_draws_the_tree_at_a_tick(scenario, tmp_path, scripted_registered, capsys):
+    run_packing(RunOptions(tree=TREES / "pack.yaml", scenario=scenario, backend="scripted", out_dir=tmp_path,
+                           progress=False, backend_options={"frames": frames(scenario)}))
+    trace = read_trace(tmp_path / "trace.jsonl")
+    assert main(["replay", str(tmp_path / "trace.jsonl"), "--tick", "3", "--ascii", "-o", str(tmp_path / "at3.svg")]) == 0
+    out = capsys.readouterr().out
+    assert "tick 3" in out and (tmp_path / "at3.svg").read_text().lstrip().startswith("<?xml")
+    statuses = trace.statuses_at(3)
+    running = [node for node, status in statuses.items() if status == "RUNNING"]
+    assert "pack" in running and all(f"  {statuses[n]}" in out for n in ("pack",))
+    assert main(["replay", str(tmp_path / "trace.jsonl"), "--tick", "999999", "--ascii"]) == 2
+
+
+def failing(scenario, gui=False, frames=()):
+    """A scripted cell whose Left arm's first command ends in a protective stop."""
+    backend = ScriptedBackend(scenario, frames=list(frames), capabilities=NO_TRUTH)
+    backend.then(Arm.LEFT, Outcome(steps=2, fail="protective stop"))
+    return backend
+
+
+def test_a_failed_action_fails_the_run_and_replay_shows_it(scenario, tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(registry.BUILTIN_BACKENDS, "failing", f"{__name__}:failing")
+    monkeypatch.setitem(registry.BUILTIN_CAPABILITIES, "failing", NO_TRUTH)
+    result = run_packing(RunOptions(tree=TREES / "pack.yaml", scenario=scenario, backend="failing", out_dir=tmp_path,
+                                    progress=False, backend_options={"frames": frames(scenario)}))
+    assert not result.success and result.exit_code == 1
+    assert "protective stop" in result.report["reason"]
+    assert main(["replay", str(tmp_path / "trace.jsonl"), "-o", str(tmp_path / "failure.png")]) == 0
+    out = capsys.readouterr().out
+    assert "first failure" in out and "protective stop" in out
+    assert (tmp_path / "failure.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["run", "trees/pack.yaml", "--object", "NL-600", "--box", "270x207x80"], "holds at most 579 mm"),
+        (["run", "trees/pack.yaml", "--object", "PEF-972"], "give --object and --box"),
+        (["run", "trees/nope.yaml", "--object", "PEF-972", "--box", "270x207x80"], "no such tree file"),
+        (["run", "trees/pack.yaml", "--object", "PEF-972", "--box", "270x207x80", "--backend", "pybulet"], "did you mean 'pybullet'"),
+        (["run", "trees/pack.yaml", "--object", "PEF-972", "--box", "270x207x80", "--dry-run"], "only apply to --backend ur_rtde"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(argv, words, capsys, monkeypatch):
+    monkeypatch.chdir(TREES.parent)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err
