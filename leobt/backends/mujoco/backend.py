@@ -383,13 +383,6 @@ class MuJoCoBackend:
         nodes = self._chain.nodes(self.data)
         linear, angular = self._chain.velocities(self.model, self.data)
         radius = self.rod.radius_m
-        # The guards see the object as a tube of its radius about the line they are given; its
-        # ends are rounded a radius inside the end nodes, so the line stops there.
-        inset = min(radius, self.rod.segment_length_m / 2)
-        nodes = nodes.copy()
-        for end, inner in ((0, 1), (-1, -2)):
-            direction = nodes[inner] - nodes[end]
-            nodes[end] = nodes[end] + direction / np.linalg.norm(direction) * inset
         return (
             guards.check_finite(nodes, linear, angular)
             or guards.check_table(nodes, radius, self.scenario.table, self._guard_limits)
