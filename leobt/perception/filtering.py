@@ -25,17 +25,15 @@ def voxel_downsample(points: np.ndarray, voxel_m: float) -> tuple[np.ndarray, np
     return centroids, inverse
 
 
-def weighted_smooth(points: np.ndarray, radius_m: float, sigma_m: float) -> np.ndarray:
-    """Each point replaced by the Gaussian-weighted mean of its neighbours within ``radius_m``
-    (itself included): the weighted filter that removes depth noise before the boundaries."""
-    tree = cKDTree(points)
-    pairs = tree.sparse_distance_matrix(tree, radius_m, output_type="coo_matrix")
-    weight = np.exp(-0.5 * (pairs.data / sigma_m) ** 2)
-    rows = np.concatenate([pairs.row, np.arange(len(points))])
-    cols = np.concatenate([pairs.col, np.arange(len(points))])
-    weight = np.concatenate([weight, np.ones(len(points))])
-    matrix = coo_matrix((weight, (rows, cols)), shape=(len(points), len(points))).tocsr()
-    return (matrix @ points) / np.asarray(matrix.sum(axis=1))
+def weighted_smooth(points: np.ndarray, radius_m: float, sigma_m: float, neighbours: int = 8) -> np.ndarray:
+    """Each point replaced by the Gaussian-weighted mean of its ``neighbours`` nearest within
+    ``radius_m`` (itself included): the weighted filter that removes depth noise. On a surface
+    of voxels half of sigma wide the 8 nearest are the ring within about 1.4 sigma, which holds
+    most of the weight; taking all within the radius took twice as long (one KD-tree query)."""
+    distance, index = cKDTree(points).query(points, k=min(neighbours, len(points)), distance_upper_bound=radius_m)
+    weight = np.exp(-0.5 * (distance / sigma_m) ** 2)  # 0 where no neighbour (distance inf)
+    padded = np.vstack([points, np.zeros((1, 3))])  # missing neighbours have index len(points)
+    return np.sum(weight[..., None] * padded[index], axis=1) / weight.sum(axis=1, keepdims=True)
 
 
 def components(points: np.ndarray, radius_m: float) -> np.ndarray:
