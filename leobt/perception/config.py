@@ -54,7 +54,7 @@ class PerceptionConfig:
     graph_step_m: float = 0.012  # arc length between skeleton points of the graph method
     graph_refinements: int = 1  # re-slicings across the centre line found so far
     min_sections: int = 4  # fewer skeleton sections than this is no skeleton
-    sampling_correction: bool = True  # add half a pixel footprint to widths and ends (see docs)
+    sampling_correction: bool = True  # push the skeleton's ends out by half a pixel footprint (see docs)
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:

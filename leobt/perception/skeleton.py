@@ -8,12 +8,10 @@ inner and an outer boundary point p^in_i, p^out_i (the extremes across the objec
   smoothed by a few passes of a [1, 2, 1]/4 filter) with its two end points:
   the section means stop half a section short of each end, so the skeleton is extended along
   its end tangents to the farthest point of the end sections.
-- d_O = (1/N) Σ‖p^out_i − p^in_i‖, with two documented departures from the letter of the
-  paper: the distance is measured across the skeleton (its component normal to the local
-  tangent, so a ray that meets the object obliquely does not widen it), and, with
-  ``sampling_correction``, half a pixel footprint h/2 is added: the extreme samples of a
-  surface sampled every h lie on average h/2 inside its edge on the side turned away from the
-  camera (on the side facing it the steep surface is densely sampled).
+- d_O: per section, twice the distance from the top ridge to the extreme on the side turned to
+  the camera (``section_widths``: the far side is hidden), the median over the sections.
+- With ``sampling_correction`` the two end points are pushed out by half a pixel footprint: the
+  extreme samples of a surface sampled every h lie on average h/2 inside its edge.
 """
 
 from __future__ import annotations
