@@ -71,7 +71,7 @@ def drive_joint(arm: Arm, axis: str) -> str:
 
 
 def finger_geom(arm: Arm, side: int) -> str:
-    return f"{arm.value}_finger_{'neg' if side < 0 else 'pos'}"
+    return f"{arm.value}_finger_{'-y' if side < 0 else '+y'}"
 
 
 def grasp_weld(arm: Arm, k: int) -> str:
