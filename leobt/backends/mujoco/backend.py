@@ -26,9 +26,16 @@ from leobt.arms import Arm
 from leobt.backends.base import Capability, CommandState, CommandStatus, Fault
 from leobt.backends.mujoco.camera import DepthCamera
 from leobt.backends.mujoco.chain import Chain
-from leobt.backends.mujoco.gripper import GripperGeometry
-from leobt.backends.mujoco.gripper import LINEAR_DRIVE, YAW_DRIVE
-from leobt.backends.mujoco.mjcf import DRIVE_AXES, OBSTACLE_GEOMS, drive_joint, finger_geom, grasp_weld, gripper_body, scene_xml
+from leobt.backends.mujoco.gripper import LINEAR_DRIVE, YAW_DRIVE, GripperGeometry
+from leobt.backends.mujoco.mjcf import (
+    DRIVE_AXES,
+    OBSTACLE_GEOMS,
+    drive_joint,
+    finger_geom,
+    grasp_weld,
+    gripper_body,
+    scene_xml,
+)
 from leobt.backends.mujoco.options import MuJoCoOptions, options_from_mapping
 from leobt.backends.mujoco.ur3 import UR3Arms
 from leobt.backends.registry import BackendError

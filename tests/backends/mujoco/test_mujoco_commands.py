@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from mujoco_scenes import ROD_Y_M, grip, move, rod_point, short_scenario, swing, wait
+from mujoco_scenes import grip, move, rod_point, short_scenario, swing
 
 from leobt.arms import Arm
 from leobt.backends.base import CommandState
