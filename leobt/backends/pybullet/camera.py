@@ -74,7 +74,9 @@ class Camera:
         self._view = view_matrix(self.T_box_camera)
         self._projection = projection_matrix(self.K, spec.width, spec.height)
         self._table_depth = table_depth(self.K, self.T_box_camera, spec.width, spec.height, table)
-        self._table_body = table_body
+        on_table = self._table_depth > 0
+        self._table_rgb = np.where(on_table[..., None], np.array(TABLE_RGB, dtype=np.uint8), np.uint8(0))
+        self._table_ids = np.where(on_table, table_body, -1)
 
     def render(self) -> Render:
         """Ideal depth, colour and segmentation from PyBullet's CPU renderer."""
@@ -84,11 +86,8 @@ class Camera:
             physicsClientId=self.client,
         )
         buffer = np.reshape(depth_buffer, (height, width))
-        depth = FAR_M * NEAR_M / (FAR_M - (FAR_M - NEAR_M) * buffer)
-        rgb = np.reshape(rgba, (height, width, 4))[:, :, :3].astype(np.uint8)
-        body_ids = np.reshape(segmentation, (height, width)).copy()
         background = buffer >= 1.0
-        depth[background] = self._table_depth[background]  # 0 (no return) beyond the table
-        rgb[background] = np.where(self._table_depth[background, None] > 0, TABLE_RGB, 0)
-        body_ids[background & (self._table_depth > 0)] = self._table_body
-        return Render(depth, rgb, body_ids)
+        depth = np.where(background, self._table_depth, FAR_M * NEAR_M / (FAR_M - (FAR_M - NEAR_M) * buffer))
+        rgb = np.where(background[..., None], self._table_rgb, np.reshape(rgba, (height, width, 4))[:, :, :3])
+        body_ids = np.where(background, self._table_ids, np.reshape(segmentation, (height, width)))
+        return Render(depth, rgb.astype(np.uint8), body_ids)

@@ -22,8 +22,9 @@ from leobt.geometry.pose import Pose4
 FINGER_THICKNESS_M = 0.008
 PALM_HEIGHT_M = 0.03
 GRIPPER_MASS_KG = 0.1
+FINGER_MASS_KG = 0.005
 DRIVE_FORCE_N = 20.0
-FINGER_FORCE_N = 40.0
+FINGER_FORCE_N = 10.0
 CLOSING_TIME_S = 0.25
 RELEASE_RAMP_S = 0.3
 
@@ -67,7 +68,7 @@ class Gripper:
         self.body = p.createMultiBody(
             baseMass=GRIPPER_MASS_KG, baseCollisionShapeIndex=palm, baseVisualShapeIndex=palm_visual,
             basePosition=home.position.tolist(), baseOrientation=tool_orientation(home.theta),
-            linkMasses=[0.05, 0.05], linkCollisionShapeIndices=[finger, finger], linkVisualShapeIndices=[finger_visual] * 2,
+            linkMasses=[FINGER_MASS_KG, FINGER_MASS_KG], linkCollisionShapeIndices=[finger, finger], linkVisualShapeIndices=[finger_visual] * 2,
             linkPositions=[[0.0, self.open_offset, finger_z], [0.0, -self.open_offset, finger_z]],
             linkOrientations=[[0, 0, 0, 1]] * 2, linkInertialFramePositions=[[0, 0, 0]] * 2,
             linkInertialFrameOrientations=[[0, 0, 0, 1]] * 2, linkParentIndices=[0, 0],

@@ -19,8 +19,6 @@ def noisy_depth(depth_m: np.ndarray, rng: np.random.Generator, noise_m: float, d
     if not 0.0 <= dropout < 1.0:
         raise ValueError(f"dropout must be in [0, 1), got {dropout}")
     depth = np.asarray(depth_m, dtype=float)
-    sigma = noise_m * depth**2
-    measured = depth + rng.standard_normal(depth.shape) * sigma
-    lost = (rng.random(depth.shape) < dropout) | (depth <= 0.0)
-    measured[lost] = NO_RETURN
-    return measured
+    measured = depth + rng.standard_normal(depth.shape, dtype=np.float32) * (noise_m * depth**2)
+    lost = (rng.random(depth.shape, dtype=np.float32) < dropout) | (depth <= 0.0)
+    return np.where(lost, NO_RETURN, measured)

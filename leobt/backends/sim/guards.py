@@ -7,7 +7,9 @@ engine gives them, and returns a message saying what happened and where, or None
 - exploding speeds (the object moving faster than anything in the task can move it);
 - the object into the table top (within the table's footprint) or into a box wall deeper than
   a tolerance (by default half the object's radius), measured from the centre line sampled
-  finer than the radius, so a thin wall cannot slip between two samples.
+  finer than the radius, so a thin wall cannot slip between two samples. Within one radius of
+  either end the object's surface is taken as a rounded cap (radius sqrt(r² − (r − e)²) at a
+  distance e from the end), so a rod end standing close to a wall is not read as inside it.
 """
 
 from __future__ import annotations
@@ -64,6 +66,15 @@ def sample_centreline(nodes: np.ndarray, spacing_m: float) -> np.ndarray:
     return np.vstack([inner.reshape(-1, 3), nodes[-1:]])
 
 
+def surface_samples(nodes: np.ndarray, radius_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """Centre-line samples (every r/2) and the object's radius at each: r, rounded at the ends."""
+    points = sample_centreline(nodes, radius_m / 2)
+    along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+    from_end = np.minimum(along, along[-1] - along)
+    inset = np.maximum(radius_m - from_end, 0.0)
+    return points, np.sqrt(np.maximum(radius_m**2 - inset**2, 0.0))
+
+
 def check_finite(nodes: np.ndarray, velocities: np.ndarray, angular: np.ndarray | None = None) -> str | None:
     """A message when any position or velocity of the object is NaN or infinite."""
     for what, values in (("position", nodes), ("velocity", velocities), ("angular velocity", angular)):
@@ -98,12 +109,12 @@ def check_speed(velocities: np.ndarray, limits: GuardLimits, angular: np.ndarray
 def check_table(nodes: np.ndarray, radius_m: float, table: TableSpec, limits: GuardLimits) -> str | None:
     """A message when the object's surface is deeper than the tolerance into the table top z = 0."""
     tolerance = radius_m / 2 if limits.penetration_m is None else limits.penetration_m
-    points = sample_centreline(nodes, radius_m / 2)
+    points, radii = surface_samples(nodes, radius_m)
     c, s = math.cos(table.yaw_rad), math.sin(table.yaw_rad)
     relative = points[:, :2] - np.asarray(table.center_xy_m)
     local = np.column_stack([c * relative[:, 0] + s * relative[:, 1], -s * relative[:, 0] + c * relative[:, 1]])
     over = (np.abs(local) <= np.asarray(table.size_xy_m) / 2).all(axis=1)
-    depth = np.where(over & (points[:, 2] > -table.thickness_m), radius_m - points[:, 2], -np.inf)
+    depth = np.where(over & (points[:, 2] > -table.thickness_m), radii - points[:, 2], -np.inf)
     worst = int(np.argmax(depth))
     if depth[worst] > tolerance:
         return (
@@ -116,10 +127,10 @@ def check_table(nodes: np.ndarray, radius_m: float, table: TableSpec, limits: Gu
 def check_walls(nodes: np.ndarray, radius_m: float, walls: tuple[Slab, ...], limits: GuardLimits) -> str | None:
     """A message when the object's surface is deeper than the tolerance into a box wall."""
     tolerance = radius_m / 2 if limits.penetration_m is None else limits.penetration_m
-    points = sample_centreline(nodes, radius_m / 2)
+    points, radii = surface_samples(nodes, radius_m)
     for wall in walls:
         outside = np.maximum(np.maximum(wall.lower - points, points - wall.upper), 0.0)
-        depth = radius_m - np.linalg.norm(outside, axis=1)
+        depth = radii - np.linalg.norm(outside, axis=1)
         worst = int(np.argmax(depth))
         if depth[worst] > tolerance:
             return (

@@ -51,3 +51,11 @@ def test_a_rod_through_a_thin_wall_is_caught_between_its_nodes():
     assert "+x wall" in check_walls(rod, R, WALLS, LIMITS)
     above = rod + [0.0, 0.0, 0.1]
     assert check_walls(above, R, WALLS, LIMITS) is None
+
+
+def test_a_rod_end_standing_close_to_a_wall_is_not_inside_it():
+    # The rod's end 5 mm from the +x wall's inner face (x = 135 mm): its rounded end is clear.
+    rod = np.array([[-0.1, 0.0, R], [0.13, 0.0, R]])
+    assert check_walls(rod, R, WALLS, LIMITS) is None
+    # 11.5 mm past the face, the end is in the wall.
+    assert "+x wall" in check_walls(rod + [0.007 + R / 2, 0.0, 0.0], R, WALLS, LIMITS)
