@@ -322,20 +322,15 @@ class MuJoCoBackend:
         state.closed = True
         mujoco.mj_kinematics(self.model, self.data)
         enclosed = self._enclosed(arm, self.gripper.opening_m)
+        # Closing on nothing succeeds (the assistant presses with a closed gripper); holding()
+        # says whether the jaws caught the object, and a grasp (Close with hold) checks it.
+        state.held = []
         if enclosed.size and state.gap_m <= self.gripper.held_gap_m + 1e-9:
             for k in enclosed:
                 self._weld(arm, int(k))
             state.held = [int(k) for k in enclosed]
-            result = CommandStatus(CommandState.SUCCEEDED)
-        else:
-            state.held = []
-            result = CommandStatus(
-                CommandState.FAILED,
-                f"the {arm.value} gripper closed on nothing: no part of the object between its jaws "
-                f"at {Pose4.from_array(state.pose)}",
-            )
         if state.status.state is CommandState.RUNNING and not state.motion_command:
-            state.status = result
+            state.status = CommandStatus(CommandState.SUCCEEDED)
 
     def _enclosed(self, arm: Arm, opening_m: float | None = None) -> np.ndarray:
         """Segments whose centre line lies between the arm's fingers (at ``opening_m`` or as they are)."""

@@ -44,10 +44,10 @@ def test_a_closed_gripper_holds_the_rod_and_it_follows_the_tool(backend):
     assert backend.fault() is None
 
 
-def test_closing_on_nothing_fails_with_the_reason(backend):
+def test_closing_on_nothing_closes_but_holds_nothing(backend):
     home = backend.pose(Arm.LEFT)
     status = grip(backend, Arm.LEFT, True)
-    assert status.state is CommandState.FAILED and "closed on nothing" in status.reason
+    assert status.state is CommandState.SUCCEEDED  # a grasp (Close with hold) fails on holding() instead
     assert backend.gripper_closed(Arm.LEFT) and not backend.holding(Arm.LEFT)
     assert backend.pose(Arm.LEFT) == home
 
@@ -67,7 +67,7 @@ def test_opening_releases_the_rod_where_it_was_put(backend):
 
 def press(sim: MuJoCoBackend, arm: Arm, fraction: float) -> np.ndarray:
     """Close on nothing, then Fix: send the closed fingertips 4 mm below the rod's top surface."""
-    assert grip(sim, arm, True).state is CommandState.FAILED  # closed on nothing, ready to press
+    assert grip(sim, arm, True).state is CommandState.SUCCEEDED and not sim.holding(arm)  # closed, ready to press
     point = rod_point(sim, fraction)
     surface = point[2] + sim.scenario.leo.width_m / 2
     assert move(sim, arm, [point[0], point[1], 0.12, 0.0]).state is CommandState.SUCCEEDED

@@ -63,7 +63,7 @@ def test_grippers_driven_into_each_other_fault(backend):
 def test_nan_in_the_rod_faults(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # MuJoCo logs its instability warning to MUJOCO_LOG.TXT in the cwd
     sim = MuJoCoBackend(short_scenario())
-    assert grip(sim, Arm.LEFT, True).state is CommandState.FAILED
+    assert grip(sim, Arm.LEFT, True).state is CommandState.SUCCEEDED and not sim.holding(Arm.LEFT)
     sim.data.qvel[sim._chain.dof_addresses[3]] = np.nan
     clock = sim.time()
     sim.step()
