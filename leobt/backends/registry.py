@@ -29,6 +29,9 @@ BUILTIN_CAPABILITIES: dict[str, frozenset[Capability]] = {
     "ur_rtde": frozenset({Capability.MOTION, Capability.GRIPPER, Capability.CAMERA}),
 }
 
+# The pip extra that brings each built-in backend's engine, named when its import fails.
+BUILTIN_EXTRAS: dict[str, str] = {"mujoco": "mujoco", "ur_rtde": "robot"}
+
 
 class BackendError(LeobtError):
     """An unknown backend, or one that cannot start (a missing extra, no robot)."""
@@ -53,7 +56,9 @@ def _factory(name: str) -> Callable[..., Backend]:
     try:
         module = importlib.import_module(module_name)
     except ImportError as error:
-        raise BackendError(f"backend {name!r} cannot be loaded: {error}") from None
+        extra = BUILTIN_EXTRAS.get(name)
+        hint = f" (install it with: pip install 'leobt[{extra}]')" if extra else ""
+        raise BackendError(f"backend {name!r} cannot be loaded: {error}{hint}") from None
     return getattr(module, attribute)
 
 
