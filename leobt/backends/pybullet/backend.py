@@ -23,10 +23,12 @@ from leobt.backends.pybullet.camera import Camera, Render
 from leobt.backends.pybullet.gripper import CLOSING_TIME_S, RELEASE_RAMP_S, Gripper, GripperGeometry
 from leobt.backends.pybullet.options import PyBulletOptionError, options_from_mapping
 from leobt.backends.pybullet.scene import build_table, build_walls
+from leobt.backends.pybullet.ur3_arm import UR3Arm
 from leobt.backends.sim import guards
 from leobt.backends.sim.depth_noise import noisy_depth
 from leobt.backends.sim.jaws import enclosed_segments
 from leobt.backends.sim.rod import RodDiscretization
+from leobt.backends.sim.ur3 import mount_facing
 from leobt.geometry.pose import Pose4
 from leobt.motion.limits import MotionLimits
 from leobt.motion.trajectory import Trajectory
@@ -101,6 +103,15 @@ class PyBulletBackend:
             spec.arm: _ArmState(Gripper(c, self.geometry, spec.home, COLORS[spec.arm]), spec.home.as_array())
             for spec in scenario.arm_specs()
         }
+        self._ur3: dict[Arm, UR3Arm] = {}
+        if scenario.arm_model == "ur3":
+            for spec in scenario.arm_specs():
+                mount = mount_facing(spec.base_m, (0.0, 0.0), self.geometry.tool_length_m)
+                self._ur3[spec.arm] = UR3Arm(c, mount, spec.home.as_array(), spec.arm.value)
+                for link in range(-1, 7):
+                    for finger in (-1, 0, 1):
+                        p.setCollisionFilterPair(self._ur3[spec.arm].body, self._arms[spec.arm].gripper.body, link,
+                                                 finger, 0, physicsClientId=c)
         if scenario.object_model != "rod":
             raise PyBulletOptionError(f"object model {scenario.object_model!r} is not available in this build")
         from leobt.backends.pybullet.chain import RodChain
@@ -127,6 +138,10 @@ class PyBulletBackend:
                 f"{arm.value} trajectory starts at {_mm(start[:3])}, {gap * 1e3:.0f} mm from where the "
                 f"{arm.value} gripper is ({_mm(state.commanded[:3])})",
             )
+            return
+        refusal = self._ur3[arm].refusal(trajectory, arm.value) if arm in self._ur3 else ""
+        if refusal:
+            state.status = CommandStatus(CommandState.FAILED, refusal)
             return
         state.trajectory, state.trajectory_start_s, state.reports = trajectory, self._time, True
         state.status = CommandStatus(CommandState.RUNNING)
@@ -221,11 +236,15 @@ class PyBulletBackend:
             self._time += self.control_period_s
             return
         for _ in range(self.substeps):
-            for state in self._arms.values():
+            for arm, state in self._arms.items():
                 if state.trajectory is not None:
                     sample = state.trajectory.sample(self._time + self.dt - state.trajectory_start_s)
                     state.commanded = np.asarray(sample.position)
                     state.gripper.move_to(state.commanded)
+                    if arm in self._ur3:
+                        self._ur3[arm].follow(state.commanded)
+                elif arm in self._ur3:
+                    self._ur3[arm].set_joints(self._ur3[arm].q)  # kinematic: gravity must not move it
                 if state.gripper_action == "open" and state.gripper.grasp is not None:
                     state.gripper.loosen(1.0 - (self._time + self.dt - state.gripper_start_s) / RELEASE_RAMP_S)
             self.object.apply_springs()
@@ -293,10 +312,15 @@ class PyBulletBackend:
         arms = list(self._arms.items())
         for arm, state in arms:
             others = {**obstacles, **{s.gripper.body: f"the {a.value} gripper" for a, s in arms if a is not arm}}
+            others.update({ur.body: f"the {a.value} UR3" for a, ur in self._ur3.items() if a is not arm})
             for body, what in others.items():
                 for contact in p.getContactPoints(state.gripper.body, body, physicsClientId=self.client):
                     if contact[8] < 0.0 or contact[9] > 0.0:  # touching: penetrating or pushing
                         return f"the {arm.value} gripper collided with {what} at {_mm(contact[5])}"
+            if arm in self._ur3:
+                message = self._ur3[arm].collision(others, self.table)
+                if message:
+                    return message
         return None
 
     def close(self) -> None:

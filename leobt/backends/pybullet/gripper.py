@@ -21,6 +21,8 @@ from leobt.geometry.pose import Pose4
 
 FINGER_THICKNESS_M = 0.008
 PALM_HEIGHT_M = 0.03
+COUPLING_M = 0.05
+"""From the palm's top to the arm's flange (a tool changer and the gripper's housing)."""
 GRIPPER_MASS_KG = 0.1
 FINGER_MASS_KG = 0.005
 DRIVE_FORCE_N = 20.0
@@ -35,6 +37,11 @@ class GripperGeometry:
 
     jaws: JawSpace
     finger_height_m: float
+
+    @property
+    def tool_length_m(self) -> float:
+        """From the tool point between the jaws up to the arm's flange."""
+        return self.jaws.reach_above_m + PALM_HEIGHT_M + COUPLING_M
 
     @classmethod
     def for_width(cls, width_m: float) -> GripperGeometry:
