@@ -94,12 +94,12 @@ class FoldReport:
         return self.simulated_s / self.wall_s
 
 
-def _run(backend: Backend, arm: Arm, what: str, expect_failure: bool = False) -> None:
+def _run(backend: Backend, arm: Arm, what: str) -> None:
     while backend.command_status(arm).state is CommandState.RUNNING:
         backend.step()
     status = backend.command_status(arm)
-    if (status.state is CommandState.FAILED) != expect_failure:
-        raise FoldFailed(f"{what}: {status.state.value} {status.reason}")
+    if status.state is CommandState.FAILED:
+        raise FoldFailed(f"{what}: {status.reason}")
 
 
 def _move(backend: Backend, arm: Arm, waypoints: list, what: str) -> None:
@@ -125,6 +125,8 @@ def _carry(backend: Backend, arm: Arm, s: float, route: list, up: float, what: s
                          [point[0], point[1], point[2], yaw]], f"{what}: approach")
     backend.start_gripper(arm, close=True)
     _run(backend, arm, f"{what}: close")
+    if not backend.holding(arm):
+        raise FoldFailed(f"{what}: the {arm.value} gripper closed on nothing")
     _move(backend, arm, [[point[0], point[1], up, yaw], *route], f"{what}: carry")
     if release:
         backend.start_gripper(arm, close=False)
@@ -149,7 +151,7 @@ def scripted_fold(backend: Backend, scenario: Scenario) -> FoldReport:
                release=False)
         # Fix: the right gripper, closed on nothing, presses the rod in the box's middle.
         backend.start_gripper(Arm.RIGHT, close=True)
-        _run(backend, Arm.RIGHT, "presser closes", expect_failure=True)
+        _run(backend, Arm.RIGHT, "presser closes")
         _move(backend, Arm.RIGHT, [[0.0, low, up, 0.0], [0.0, low, 2 * radius, 0.0]], "press")
         backend.start_gripper(Arm.LEFT, close=False)
         _run(backend, Arm.LEFT, "release along −y")

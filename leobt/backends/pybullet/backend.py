@@ -273,12 +273,12 @@ class PyBulletBackend:
             if state.gripper.grasp is not None:
                 state.status = CommandStatus(CommandState.SUCCEEDED)
                 return
+            # Closing on nothing succeeds too (the assistant presses with a closed gripper);
+            # holding() says whether the jaws caught the object.
             found = self._enclosed(state.gripper)
-            if found.size == 0:
-                state.status = CommandStatus(CommandState.FAILED, f"{arm.value} gripper closed on nothing at {_mm(state.gripper.pose().position)}")
-                return
-            state.gripper.attach(self.object.body, self.object.segment_links[int(found[0])])
-            state.gripper.grasped_segment = int(found[0])
+            if found.size:
+                state.gripper.attach(self.object.body, self.object.segment_links[int(found[0])])
+                state.gripper.grasped_segment = int(found[0])
             state.status = CommandStatus(CommandState.SUCCEEDED)
         elif action == "open" and elapsed >= max(CLOSING_TIME_S, RELEASE_RAMP_S) - 1e-9:
             state.gripper.loosen(0.0)

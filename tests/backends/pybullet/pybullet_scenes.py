@@ -61,7 +61,9 @@ def settle(backend: PyBulletBackend, seconds: float) -> None:
 
 
 def grasp_at(backend: PyBulletBackend, arm: Arm, point: np.ndarray, theta: float = 0.0) -> CommandStatus:
-    """Hover over a centre-line point, approach it and close: the paper's grasp."""
+    """Hover over a centre-line point, approach it and close: the paper's grasp (it must hold)."""
     assert move(backend, arm, [point[0], point[1], point[2] + 0.1, theta]).state is CommandState.SUCCEEDED
     assert move(backend, arm, [point[0], point[1], point[2], theta]).state is CommandState.SUCCEEDED
-    return gripper(backend, arm, close=True)
+    status = gripper(backend, arm, close=True)
+    assert backend.holding(arm), f"the {arm.value} gripper closed on nothing at {point}"
+    return status

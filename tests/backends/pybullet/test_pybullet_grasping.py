@@ -46,13 +46,13 @@ def test_a_released_rod_falls_back_onto_the_table(make_backend):
     assert backend.fault() is None
 
 
-def test_closing_on_nothing_fails_with_where(make_backend):
+def test_closing_on_nothing_closes_without_holding(make_backend):
     backend = make_backend("PEF-360")
     assert move(backend, Arm.LEFT, [-0.1, 0.05, 0.1, 0.0]).state is OK
-    status = gripper(backend, Arm.LEFT, close=True)
-    assert status.state is CommandState.FAILED
-    assert "closed on nothing at [-100, 50, 100] mm" in status.reason
+    assert gripper(backend, Arm.LEFT, close=True).state is OK
     assert backend.gripper_closed(Arm.LEFT) and not backend.holding(Arm.LEFT)
+    # The jaws closed fully: nothing kept them apart.
+    assert backend._arms[Arm.LEFT].gripper.finger_gap() < 0.002
 
 
 def _drag_middle_aside(backend, press: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -63,7 +63,8 @@ def _drag_middle_aside(backend, press: bool) -> tuple[np.ndarray, np.ndarray]:
     middle, spot = line[len(line) // 2], line[-2]
     if press:
         assert move(backend, Arm.LEFT, [spot[0], spot[1], 0.12, 0.0]).state is OK
-        assert gripper(backend, Arm.LEFT, close=True).state is CommandState.FAILED  # closed on nothing
+        assert gripper(backend, Arm.LEFT, close=True).state is OK
+        assert not backend.holding(Arm.LEFT)  # closed on nothing: a presser
         assert move(backend, Arm.LEFT, [spot[0], spot[1], 2 * radius, 0.0]).state is OK
     assert grasp_at(backend, Arm.RIGHT, middle).state is OK
     assert move(backend, Arm.RIGHT, [middle[0], middle[1] - 0.06, radius + 0.01, 0.0]).state is OK
