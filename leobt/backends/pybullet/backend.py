@@ -20,9 +20,11 @@ import pybullet as p
 from leobt.arms import Arm
 from leobt.backends.base import Capability, CommandState, CommandStatus, Fault
 from leobt.backends.pybullet.camera import Camera, Render
+from leobt.backends.pybullet.chain import RodChain
 from leobt.backends.pybullet.gripper import CLOSING_TIME_S, RELEASE_RAMP_S, Gripper, GripperGeometry
-from leobt.backends.pybullet.options import PyBulletOptionError, options_from_mapping
+from leobt.backends.pybullet.options import options_from_mapping
 from leobt.backends.pybullet.scene import build_table, build_walls
+from leobt.backends.pybullet.softbody import SoftRod
 from leobt.backends.pybullet.ur3_arm import UR3Arm
 from leobt.backends.sim import guards
 from leobt.backends.sim.depth_noise import noisy_depth
@@ -87,11 +89,15 @@ class PyBulletBackend:
         self._rng = np.random.default_rng(scenario.seed)
         self.rod = RodDiscretization(scenario.leo, segments=self.options.segments,
                                      inertia_scale=self.options.inertia_scale)
+        soft = scenario.object_model == "softbody"
         period = 1.0 / self.options.control_hz
-        self.substeps = max(1, math.ceil(period / min(self.options.dt, self.rod.stable_step_s) - 1e-9))
+        largest_step = self.options.softbody_dt if soft else min(self.options.dt, self.rod.stable_step_s)
+        self.substeps = max(1, math.ceil(period / largest_step - 1e-9))
         self.dt = period / self.substeps
         self.control_period_s = period
         c = self.client
+        if soft:
+            p.resetSimulation(p.RESET_USE_DEFORMABLE_WORLD, physicsClientId=c)
         p.setGravity(0.0, 0.0, -9.81, physicsClientId=c)
         p.setTimeStep(self.dt, physicsClientId=c)
         p.setPhysicsEngineParameter(numSolverIterations=self.options.solver_iterations, physicsClientId=c)
@@ -112,14 +118,15 @@ class PyBulletBackend:
                     for finger in (-1, 0, 1):
                         p.setCollisionFilterPair(self._ur3[spec.arm].body, self._arms[spec.arm].gripper.body, link,
                                                  finger, 0, physicsClientId=c)
-        if scenario.object_model != "rod":
-            raise PyBulletOptionError(f"object model {scenario.object_model!r} is not available in this build")
-        from leobt.backends.pybullet.chain import RodChain
-
-        nodes = self.rod.nodes_from_centreline(scenario.start_centreline(200))
-        self.object = RodChain(c, self.rod, nodes, linear_damping=self.options.linear_damping,
-                               angular_damping=self.rod.angular_damping(self.options.angular_damping),
-                               friction=self.options.friction)
+        start = scenario.start_centreline(200)
+        if soft:
+            self.object = SoftRod(c, scenario.leo, start, cells_across=self.options.softbody_cells, dt=self.dt,
+                                  friction=self.options.friction)
+        else:
+            self.object = RodChain(c, self.rod, self.rod.nodes_from_centreline(start),
+                                   linear_damping=self.options.linear_damping,
+                                   angular_damping=self.rod.angular_damping(self.options.angular_damping),
+                                   friction=self.options.friction)
         self.camera = Camera(c, scenario.camera, scenario.table, self.table)
         self._last_render: Render | None = None
 
@@ -245,6 +252,8 @@ class PyBulletBackend:
                         self._ur3[arm].follow(state.commanded)
                 elif arm in self._ur3:
                     self._ur3[arm].set_joints(self._ur3[arm].q)  # kinematic: gravity must not move it
+                if state.gripper.grasp is not None:
+                    state.gripper.grasp.follow(state.commanded)
                 if state.gripper_action == "open" and state.gripper.grasp is not None:
                     state.gripper.loosen(1.0 - (self._time + self.dt - state.gripper_start_s) / RELEASE_RAMP_S)
             self.object.apply_springs()
@@ -277,8 +286,7 @@ class PyBulletBackend:
             # holding() says whether the jaws caught the object.
             found = self._enclosed(state.gripper)
             if found.size:
-                state.gripper.attach(self.object.body, self.object.segment_links[int(found[0])])
-                state.gripper.grasped_segment = int(found[0])
+                state.gripper.grasp = self.object.hold(state.gripper, found)
             state.status = CommandStatus(CommandState.SUCCEEDED)
         elif action == "open" and elapsed >= max(CLOSING_TIME_S, RELEASE_RAMP_S) - 1e-9:
             state.gripper.loosen(0.0)
@@ -295,8 +303,7 @@ class PyBulletBackend:
         return False
 
     def _check_guards(self) -> str | None:
-        centres, axes, linear, angular = self.object.segment_states()
-        nodes = self.object.centreline()
+        nodes, linear, angular = self.object.guard_state(self.control_period_s)
         radius = self.rod.radius_m
         message = (
             guards.check_finite(nodes, linear, angular)

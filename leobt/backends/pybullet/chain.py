@@ -17,6 +17,7 @@ import numpy as np
 import pybullet as p
 from scipy.spatial.transform import Rotation
 
+from leobt.backends.pybullet.gripper import ConstraintHold, Gripper
 from leobt.backends.sim.rod import RodDiscretization, centreline_from_segments
 from leobt.catalog import Shape
 
@@ -153,6 +154,10 @@ class RodChain:
                 p.setCollisionFilterPair(self.body, self.body, self.segment_links[i], self.segment_links[j], 0,
                                          physicsClientId=self.client)
 
+    def hold(self, gripper: Gripper, enclosed: np.ndarray) -> ConstraintHold:
+        """Grasp the enclosed segment nearest the tool (the first of ``enclosed``)."""
+        return ConstraintHold(self.client, gripper.body, self.body, self.segment_links[int(enclosed[0])])
+
     def apply_springs(self) -> None:
         """Set this step's bending torques τ = −k·θ − c·ω on every joint."""
         states = p.getJointStates(self.body, self.joints, physicsClientId=self.client)
@@ -174,6 +179,11 @@ class RodChain:
         linear = [base_linear] + [s[6] for s in links]
         angular = [base_angular] + [s[7] for s in links]
         return np.array(positions), axes, np.array(linear), np.array(angular)
+
+    def guard_state(self, period_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The centre line, and the segments' linear and angular velocities, for the guards."""
+        centres, axes, linear, angular = self.segment_states()
+        return centreline_from_segments(centres, axes, self.rod.segment_length_m), linear, angular
 
     def centreline(self) -> np.ndarray:
         """(n+1, 3) points of the centre line, from the first end."""

@@ -56,6 +56,34 @@ def tool_orientation(theta: float) -> list[float]:
     return Rotation.from_euler("z", theta).as_quat().tolist()
 
 
+class ConstraintHold:
+    """A grasp as a fixed constraint between the palm and one rigid part of the object, made
+    where the part is now (no snap), with a force limit that the release ramps down to 0."""
+
+    def __init__(self, client: int, palm: int, body: int, link: int) -> None:
+        self.client = client
+        palm_position, palm_orientation = p.getBasePositionAndOrientation(palm, physicsClientId=client)
+        if link == -1:
+            position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=client)
+        else:
+            state = p.getLinkState(body, link, physicsClientId=client)
+            position, orientation = state[0], state[1]  # constraints attach to the centre of mass frame
+        inverse = p.invertTransform(palm_position, palm_orientation)
+        local_position, local_orientation = p.multiplyTransforms(*inverse, position, orientation)
+        self.constraint = p.createConstraint(palm, -1, body, link, p.JOINT_FIXED, [0, 0, 0], local_position, [0, 0, 0],
+                                             parentFrameOrientation=local_orientation, physicsClientId=client)
+        p.changeConstraint(self.constraint, maxForce=DRIVE_FORCE_N, physicsClientId=client)
+
+    def follow(self, pose: np.ndarray) -> None:
+        """Nothing to do: the constraint moves with the palm."""
+
+    def loosen(self, fraction_left: float) -> None:
+        p.changeConstraint(self.constraint, maxForce=DRIVE_FORCE_N * fraction_left, physicsClientId=self.client)
+
+    def remove(self) -> None:
+        p.removeConstraint(self.constraint, physicsClientId=self.client)
+
+
 class Gripper:
     """One gripper body in the world, with its drive constraint and its grasp constraint."""
 
@@ -89,8 +117,7 @@ class Gripper:
                                         physicsClientId=client)
         p.changeConstraint(self.drive, maxForce=DRIVE_FORCE_N, physicsClientId=client)
         self.closed = False
-        self.grasp: int | None = None
-        self.grasped_segment: int | None = None
+        self.grasp: ConstraintHold | None = None
         self.set_fingers(geometry.jaws.opening_m)
 
     def move_to(self, pose: np.ndarray) -> None:
@@ -110,29 +137,15 @@ class Gripper:
         p.setJointMotorControlArray(self.body, [0, 1], p.POSITION_CONTROL, targetPositions=[travel, travel],
                                     forces=[FINGER_FORCE_N] * 2, physicsClientId=self.client)
 
-    def attach(self, body: int, link: int) -> None:
-        """Hold the object's link where it is now, relative to the palm (a fixed constraint)."""
-        palm_position, palm_orientation = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
-        if link == -1:
-            position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
-        else:
-            state = p.getLinkState(body, link, physicsClientId=self.client)
-            position, orientation = state[0], state[1]  # constraints attach to the centre of mass frame
-        inverse = p.invertTransform(palm_position, palm_orientation)
-        local_position, local_orientation = p.multiplyTransforms(*inverse, position, orientation)
-        self.grasp = p.createConstraint(self.body, -1, body, link, p.JOINT_FIXED, [0, 0, 0], local_position, [0, 0, 0],
-                                        parentFrameOrientation=local_orientation, physicsClientId=self.client)
-        p.changeConstraint(self.grasp, maxForce=DRIVE_FORCE_N, physicsClientId=self.client)
-
     def loosen(self, fraction_left: float) -> None:
-        """Lower the grasp's force limit (the release ramp); at 0 the grasp is removed."""
+        """Lower the grasp's hold (the release ramp); at 0 the grasp is removed."""
         if self.grasp is None:
             return
         if fraction_left <= 0.0:
-            p.removeConstraint(self.grasp, physicsClientId=self.client)
-            self.grasp, self.grasped_segment = None, None
+            self.grasp.remove()
+            self.grasp = None
         else:
-            p.changeConstraint(self.grasp, maxForce=DRIVE_FORCE_N * fraction_left, physicsClientId=self.client)
+            self.grasp.loosen(fraction_left)
 
     def finger_gap(self) -> float:
         travel = [s[0] for s in p.getJointStates(self.body, [0, 1], physicsClientId=self.client)]
