@@ -3,8 +3,8 @@
 Back-projects the pixels with a return, measures heights from the table (a RANSAC plane fitted
 beside the box when the pose may be slightly off, else z = 0 of the box frame), and removes
 what is not the object: the table and box floor (too low), arms and grippers (above the
-ceiling h_B + margin), the box walls (from the known box pose), and whatever lies beyond the
-workspace. Points near the image border or the workspace limit are kept aside so that an
+ceiling h_B + margin, and above the object's own top: ``ceiling.above_object``), the box walls
+(from the known box pose), and whatever lies beyond the workspace. Points near the image border or the workspace limit are kept aside so that an
 object cut by them can be recognised.
 """
 
@@ -16,6 +16,7 @@ import numpy as np
 import open3d as o3d
 
 from leobt.catalog import Box
+from leobt.perception.ceiling import above_object
 from leobt.perception.config import PerceptionConfig
 from leobt.perception.frame import DepthFrame
 
@@ -102,6 +103,8 @@ def extract(frame: DepthFrame, box: Box, config: PerceptionConfig) -> RawCloud:
     points[:, 2] = height[rows, cols]
     off_walls = ~_on_walls(points, box, config)
     points, rows, cols = points[off_walls], rows[off_walls], cols[off_walls]
+    below = ~above_object(points, box, config)
+    points, rows, cols = points[below], rows[below], cols[below]
     h, w = frame.shape
     border = (rows < config.border_px) | (rows >= h - config.border_px) | (cols < config.border_px) | (cols >= w - config.border_px)
     inside_view = np.ones(len(points), dtype=bool)

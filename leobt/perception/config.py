@@ -30,6 +30,12 @@ class PerceptionConfig:
     table_clearance_m: float = 0.006  # points lower than this are the table or the box floor
     # The ceiling: arms and grippers are above the object; what is higher than h_B + this is cut.
     max_height_above_box_m: float = 0.06
+    # Above the object (grippers pressing or holding it): higher than d_O (2 d_O inside the box)
+    # plus a margin, unless reached from the object's top-view cells by a climb (see ceiling.py).
+    ceiling_cell_m: float = 0.008
+    ceiling_margin_m: float = 0.005  # the margin is this plus ceiling_margin_ratio · d_O
+    ceiling_margin_ratio: float = 0.1
+    climb_slope_deg: float = 60.0  # the object rises no steeper than this onto the rim or a pass
     # Box walls: removed from the known box pose, wall thickness plus a margin.
     wall_thickness_m: float = 0.005
     wall_margin_m: float = 0.006

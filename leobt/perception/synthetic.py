@@ -4,7 +4,8 @@ Simulators render their own frames; this one exists so that perception can be te
 known shapes without one. It ray-casts, per pixel, the table plane z = 0 (the box floor is on
 it too), the four box walls, and each rod: a cross-section (circle, ring or square) swept along
 a centre-line polyline, built from segment cylinders or boxes with spheres at the joints and
-flat end faces (a ring shows its hole only there). ``L515Noise`` then adds seeded depth noise,
+flat end faces (a ring shows its hole only there), and solid blocks (gripper bodies pressing
+or holding a rod). ``L515Noise`` then adds seeded depth noise,
 dropout (random, and at grazing incidence) and flying pixels at depth edges, roughly as an
 Intel RealSense L515 shows them at about a metre.
 """
@@ -30,6 +31,16 @@ class Rod:
     @property
     def length_m(self) -> float:
         return float(cumulative_length(self.centreline)[-1])
+
+
+@dataclass(frozen=True)
+class Block:
+    """A solid box to render (a gripper's palm or finger, say): centre (3,), half extents (3,)
+    along its own axes, turned by ``yaw_rad`` about z (box frame, m)."""
+
+    centre: tuple[float, float, float]
+    half_extents: tuple[float, float, float]
+    yaw_rad: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -269,6 +280,16 @@ def _box_depth(box: Box, wall_m: float, K, T, origin, rays, shape, depth: np.nda
           lambda p, oo, dd: _hit_oriented_boxes(oo, dd, centre[p], axes[p], half[p]))
 
 
+def _block_depth(blocks: tuple[Block, ...], K, T, origin, rays, shape, depth: np.ndarray) -> None:
+    """Lower ``depth`` where the blocks are nearer."""
+    centre = np.array([b.centre for b in blocks], dtype=float)
+    half = np.array([b.half_extents for b in blocks], dtype=float)
+    axes = np.stack([_rot_z(b.yaw_rad).T for b in blocks])  # rows: the block's axes
+    reach = np.linalg.norm(half, axis=1, keepdims=True)
+    _cast(K, T, shape, origin, rays, depth, centre - reach, centre + reach,
+          lambda p, oo, dd: _hit_oriented_boxes(oo, dd, centre[p], axes[p], half[p]))
+
+
 def render(
     K: np.ndarray,
     T_box_camera: np.ndarray,
@@ -279,8 +300,9 @@ def render(
     table_z_m: float = 0.0,
     noise: L515Noise | None = L515Noise(),
     seed: int = 0,
+    blocks: tuple[Block, ...] = (),
 ) -> DepthFrame:
-    """A depth frame of the table (z = ``table_z_m``), the box walls and the rods."""
+    """A depth frame of the table (z = ``table_z_m``), the box walls, the rods and the blocks."""
     origin, rays = _pixel_rays(K, T_box_camera, shape)
     with np.errstate(divide="ignore", invalid="ignore"):
         table = (table_z_m - origin[2]) / rays[:, 2]
@@ -289,6 +311,8 @@ def render(
         _box_depth(box, wall_m, K, T_box_camera, origin, rays, shape, depth)
     for rod in rods:
         _rod_depth(rod, K, T_box_camera, origin, rays, shape, depth)
+    if blocks:
+        _block_depth(blocks, K, T_box_camera, origin, rays, shape, depth)
     image = depth.reshape(shape)
     image[~np.isfinite(image)] = 0.0
     if noise is not None:
