@@ -3,8 +3,7 @@
 The object lies on a support (the table, the box floor, an earlier pass inside the box, the
 rim where it leaves the box), so its top is about d_O above that support. d_O is estimated from
 the cloud itself: the median top of the occupied top-view cells (a gripper covers far fewer
-cells than the object). Points higher than d_O (2 d_O inside the box: one earlier pass) plus a
-margin are not the object, unless their top-view cell is reached from the object's cells by
+cells than the object). Points higher than d_O plus a margin are not the object, unless their top-view cell is reached from the object's cells by
 a climb no steeper than ``climb_slope_deg``: the object rises smoothly where it lies on the rim
 or on earlier passes, while a gripper's palm stands above it behind a vertical step (the
 palm's sides are vertical, so its cells jump from the object's top to the palm's top).
@@ -16,7 +15,6 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from leobt.catalog import Box
 from leobt.perception.config import PerceptionConfig
 
 
@@ -25,7 +23,7 @@ def object_height(cell_top: np.ndarray) -> float:
     return float(np.median(cell_top))
 
 
-def above_object(points: np.ndarray, box: Box, config: PerceptionConfig) -> np.ndarray:
+def above_object(points: np.ndarray, config: PerceptionConfig) -> np.ndarray:
     """(n,) True for the points that rise above the object (gripper bodies and fingers)."""
     if len(points) == 0:
         return np.zeros(0, dtype=bool)
