@@ -10,7 +10,8 @@ Printed, for each engine and model:
 - the real-time factor (simulated s per wall s) of a scripted U-fold of FOLD_OBJECT into
   FOLD_BOX: grasp, lift, drag, lower, press, release, through the Backend protocol only, with
   leobt.motion trajectories and the true centre line to find the grasp points; the share of
-  the centre line that ended inside the box and any fault are printed too. Target (rod): >= 2.
+  the centre line that ended inside the box and any fault are printed too. The rod is folded
+  by floating grippers and by grippers on UR3 arms. Target (rod, floating): >= 2.
 - milliseconds per camera frame (capture(): render, noise, dropout), median of CAMERA_FRAMES.
   Target: <= 50 ms at 640 x 480.
 
@@ -175,8 +176,8 @@ def scripted_fold(backend: Backend, scenario: Scenario) -> FoldReport:
     return FoldReport(backend.time() - t0, wall, float(np.mean(inside)), str(fault) if fault else problem)
 
 
-def fold_scenario(model: str) -> Scenario:
-    return Scenario(leo=parse_object(FOLD_OBJECT), box=parse_box(FOLD_BOX), object_model=model)
+def fold_scenario(model: str, arms: str = "floating") -> Scenario:
+    return Scenario(leo=parse_object(FOLD_OBJECT), box=parse_box(FOLD_BOX), object_model=model, arm_model=arms)
 
 
 def camera_ms(engine: Engine) -> float:
@@ -209,14 +210,15 @@ def main() -> None:
                 droop = engine.cantilever[model](leo)
                 print(f"   {code:<9}{droop * 1e3:>10.1f}{droop / small_droop_m(leo, CANTILEVER_M):>9.3f}"
                       f"{droop / elastica_droop_m(leo, CANTILEVER_M):>10.3f}")
-            backend = create_backend(engine.backend, fold_scenario(model))
-            try:
-                report = scripted_fold(backend, fold_scenario(model))
-            finally:
-                backend.close()
-            print(f"   fold {FOLD_OBJECT} into {FOLD_BOX}: {report.simulated_s:.1f} s simulated in "
-                  f"{report.wall_s:.1f} s, RTF {report.real_time_factor:.2f}, {report.inside_share:.0%} of the "
-                  f"centre line in the box{'; ' + report.problem if report.problem else ''}")
+            for arms in ("floating", "ur3") if model == "rod" else ("floating",):
+                backend = create_backend(engine.backend, fold_scenario(model, arms))
+                try:
+                    report = scripted_fold(backend, fold_scenario(model, arms))
+                finally:
+                    backend.close()
+                print(f"   fold {FOLD_OBJECT} into {FOLD_BOX}, {arms} arms: {report.simulated_s:.1f} s simulated "
+                      f"in {report.wall_s:.1f} s, RTF {report.real_time_factor:.2f}, {report.inside_share:.0%} of "
+                      f"the centre line in the box{'; ' + report.problem if report.problem else ''}")
         print(f"-- camera: {camera_ms(engine):.1f} ms per 640 x 480 frame")
 
 

@@ -13,6 +13,12 @@ leobt.backends.sim.rod and docs/simulation.md):
 - ``angular_damping`` 0.1 /s before inertia scaling, divided by Is so the drag torque is the
   same as without scaling.
 - ``solver_iterations`` 50: fewer let a grasped chain sag at its constraints.
+- ``softbody_cells`` 2 cells across the section and ``softbody_dt`` 1/1000 s for the
+  deformable model (finer meshes bend closer to theory but run several times slower).
+
+``dt`` is an upper bound: the backend takes the largest step that divides the control period
+and stays below the rod's stable step (leobt.backends.sim.rod), so stiff short rods get smaller
+steps.
 """
 
 from __future__ import annotations
