@@ -28,6 +28,7 @@ from leobt.backends.pybullet.softbody import SoftRod
 from leobt.backends.pybullet.ur3_arm import UR3Arm
 from leobt.backends.sim import guards
 from leobt.backends.sim.depth_noise import noisy_depth
+from leobt.backends.sim.guards import mm_text
 from leobt.backends.sim.jaws import enclosed_segments
 from leobt.backends.sim.rod import RodDiscretization
 from leobt.backends.sim.ur3 import mount_facing
@@ -35,16 +36,12 @@ from leobt.geometry.pose import Pose4
 from leobt.motion.limits import MotionLimits
 from leobt.motion.trajectory import Trajectory
 from leobt.perception.frame import DepthFrame
-from leobt.scenario import Scenario
+from leobt.scenario import Scenario, with_seed
 
 START_TOLERANCE_M = 0.005
 """How far a trajectory may start from where the arm is commanded to be."""
 
 COLORS = {Arm.LEFT: (0.85, 0.2, 0.2, 1), Arm.RIGHT: (0.2, 0.3, 0.85, 1)}
-
-
-def _mm(point) -> str:
-    return "[" + ", ".join(f"{v * 1e3:.0f}" for v in point) + "] mm"
 
 
 @dataclass
@@ -77,7 +74,9 @@ class PyBulletBackend:
     name = "pybullet"
     capabilities = frozenset(Capability)
 
-    def __init__(self, scenario: Scenario, *, gui: bool = False, **options: Any) -> None:
+    def __init__(self, scenario: Scenario, *, gui: bool = False, seed: int | None = None, **options: Any) -> None:
+        if seed is not None:
+            scenario = with_seed(scenario, seed)
         self.scenario = scenario
         self.box = scenario.box
         self.options = options_from_mapping(scenario.engine.get("pybullet"), options)
@@ -142,8 +141,8 @@ class PyBulletBackend:
         if gap > START_TOLERANCE_M:
             state.status = CommandStatus(
                 CommandState.FAILED,
-                f"{arm.value} trajectory starts at {_mm(start[:3])}, {gap * 1e3:.0f} mm from where the "
-                f"{arm.value} gripper is ({_mm(state.commanded[:3])})",
+                f"{arm.value} trajectory starts at {mm_text(start[:3])}, {gap * 1e3:.0f} mm from where the "
+                f"{arm.value} gripper is ({mm_text(state.commanded[:3])})",
             )
             return
         refusal = self._ur3[arm].refusal(trajectory, arm.value) if arm in self._ur3 else ""
@@ -323,7 +322,7 @@ class PyBulletBackend:
             for body, what in others.items():
                 for contact in p.getContactPoints(state.gripper.body, body, physicsClientId=self.client):
                     if contact[8] < 0.0 or contact[9] > 0.0:  # touching: penetrating or pushing
-                        return f"the {arm.value} gripper collided with {what} at {_mm(contact[5])}"
+                        return f"the {arm.value} gripper collided with {what} at {mm_text(contact[5])}"
             if arm in self._ur3:
                 message = self._ur3[arm].collision(others, self.table)
                 if message:

@@ -17,7 +17,9 @@ from pathlib import Path
 import numpy as np
 import pybullet as p
 
+from leobt.backends.pybullet.options import PyBulletOptionError
 from leobt.backends.sim import ur3
+from leobt.backends.sim.guards import mm_text
 
 FLIP_RAD = 0.5
 """A joint jump between two trajectory samples 50 ms apart larger than this is a flip, refused."""
@@ -79,8 +81,6 @@ class UR3Arm:
     def _elbow_up(self, pose: np.ndarray) -> np.ndarray:
         solutions = ur3.inverse(self.mount.flange_target(pose))
         if solutions.size == 0:
-            from leobt.backends.pybullet.options import PyBulletOptionError
-
             raise PyBulletOptionError(f"the {self.label} UR3 cannot reach its home pose {np.round(pose[:3] * 1e3)} mm")
         elbows = [ur3.forward(q)[1][2, 3] for q in solutions]  # frame 2 ends the upper arm
         return solutions[int(np.argmax(elbows))]
@@ -105,7 +105,7 @@ class UR3Arm:
         for t in times:
             pose = np.asarray(trajectory.sample(float(t)).position)
             solution = self.mount.solve(pose, q)
-            where = "[" + ", ".join(f"{v * 1e3:.0f}" for v in pose[:3]) + "] mm"
+            where = mm_text(pose[:3])
             if solution is None:
                 return f"{where} (t = {t:.2f} s of the trajectory) is out of reach of the {arm_name} UR3"
             if np.abs(solution - q).max() > FLIP_RAD and t > 0:
@@ -120,6 +120,5 @@ class UR3Arm:
                 link = point[3]
                 if body == table and link in (-1, 0):
                     continue
-                return f"the {self.label} UR3's link {link + 1} collided with {what} at " + \
-                    "[" + ", ".join(f"{v * 1e3:.0f}" for v in point[5]) + "] mm"
+                return f"the {self.label} UR3's link {link + 1} collided with {what} at {mm_text(point[5])}"
         return None

@@ -52,7 +52,8 @@ def box_walls(box: Box, thickness_m: float) -> tuple[Slab, ...]:
     )
 
 
-def _mm(point: np.ndarray) -> str:
+def mm_text(point) -> str:
+    """A point in metres as the messages print it: ``[x, y, z] mm``."""
     return "[" + ", ".join(f"{v * 1e3:.0f}" for v in point) + "] mm"
 
 
@@ -118,7 +119,7 @@ def check_table(nodes: np.ndarray, radius_m: float, table: TableSpec, limits: Gu
     worst = int(np.argmax(depth))
     if depth[worst] > tolerance:
         return (
-            f"the object went {depth[worst] * 1e3:.1f} mm into the table at {_mm(points[worst])} "
+            f"the object went {depth[worst] * 1e3:.1f} mm into the table at {mm_text(points[worst])} "
             f"(tolerance {tolerance * 1e3:.1f} mm)"
         )
     return None
@@ -135,6 +136,6 @@ def check_walls(nodes: np.ndarray, radius_m: float, walls: tuple[Slab, ...], lim
         if depth[worst] > tolerance:
             return (
                 f"the object went {depth[worst] * 1e3:.1f} mm into the box's {wall.name} at "
-                f"{_mm(points[worst])} (tolerance {tolerance * 1e3:.1f} mm)"
+                f"{mm_text(points[worst])} (tolerance {tolerance * 1e3:.1f} mm)"
             )
     return None
