@@ -86,6 +86,14 @@ class PyBulletBackend:
         self._time = 0.0
         self._fault: Fault | None = None
         self._rng = np.random.default_rng(scenario.seed)
+        try:
+            self._build(scenario, gui)
+        except BaseException:
+            p.disconnect(physicsClientId=self.client)
+            raise
+
+    def _build(self, scenario: Scenario, gui: bool) -> None:
+        """The world: step size, table, walls, grippers (and arms), the object, the camera."""
         self.rod = RodDiscretization(scenario.leo, segments=self.options.segments,
                                      inertia_scale=self.options.inertia_scale)
         soft = scenario.object_model == "softbody"
