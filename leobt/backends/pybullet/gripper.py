@@ -10,12 +10,13 @@ tool point, so a gripper closing on a rod lying on the table stays clear of the 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import pybullet as p
-from scipy.spatial.transform import Rotation
 
+from leobt.backends.pybullet.scene import yaw_of
 from leobt.backends.sim.jaws import JawSpace
 from leobt.geometry.pose import Pose4
 
@@ -53,7 +54,8 @@ class GripperGeometry:
 
 
 def tool_orientation(theta: float) -> list[float]:
-    return Rotation.from_euler("z", theta).as_quat().tolist()
+    """The quaternion [x, y, z, w] of a yaw θ (the tool's z stays vertical)."""
+    return [0.0, 0.0, math.sin(theta / 2), math.cos(theta / 2)]
 
 
 class ConstraintHold:
@@ -128,8 +130,7 @@ class Gripper:
 
     def pose(self) -> Pose4:
         position, orientation = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
-        yaw = Rotation.from_quat(orientation).as_euler("zyx")[0]
-        return Pose4(position[0], position[1], position[2], float(yaw))
+        return Pose4(position[0], position[1], position[2], yaw_of(orientation))
 
     def set_fingers(self, gap_m: float) -> None:
         """Drive both fingers so the jaws stand ``gap_m`` apart."""
