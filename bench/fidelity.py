@@ -38,7 +38,7 @@ from leobt.backends.registry import create_backend
 from leobt.backends.sim.elastica import elastica_droop_m, small_droop_m
 from leobt.catalog import LEO, parse_box, parse_object
 from leobt.geometry.pose import gripper_yaw
-from leobt.motion import MotionLimits, through_waypoints
+from leobt.motion import through_waypoints
 from leobt.scenario import Scenario
 
 CANTILEVER_M = 0.6

@@ -5,7 +5,7 @@ from leobt.arms import Arm
 from leobt.backends.base import CommandState
 from leobt.motion.polyline import distance_to_polyline
 
-from pybullet_scenes import finish, grasp_at, gripper, move, settle
+from pybullet_scenes import grasp_at, gripper, move, settle
 
 OK = CommandState.SUCCEEDED
 
