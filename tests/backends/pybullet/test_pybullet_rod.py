@@ -1,0 +1,67 @@
+"""The chain itself: one pass of the rod lying on another rests on it (self-collision)."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pybullet as p
+
+from leobt.backends.pybullet.chain import RodChain
+from leobt.backends.sim.rod import RodDiscretization
+from leobt.catalog import parse_object
+
+
+def _hairpin(radius: float, leg: float, bend: float, count: int = 400) -> np.ndarray:
+    """A leg along the table, a vertical half turn of radius ``bend``, a leg back above it."""
+    s = np.linspace(0.0, 2 * leg + math.pi * bend, count)
+    points = []
+    for t in s:
+        if t <= leg:
+            points.append([leg - t, 0.0, radius])
+        elif t <= leg + math.pi * bend:
+            a = (t - leg) / bend
+            points.append([-bend * math.sin(a), 0.0, radius + bend - bend * math.cos(a)])
+        else:
+            points.append([t - leg - math.pi * bend, 0.0, radius + 2 * bend])
+    return np.array(points)
+
+
+def _settled_upper_leg_height(self_collision: bool) -> float:
+    # A limp rod (E = 1 kPa): gravity, not its springs, decides where the upper leg goes.
+    leo = parse_object("PUF-700")
+    leo = replace(leo, material=replace(leo.material, youngs_modulus_pa=1e3))
+    rod = RodDiscretization(leo, segments=24)
+    radius = rod.radius_m
+    client = p.connect(p.DIRECT)
+    try:
+        p.setGravity(0.0, 0.0, -9.81, physicsClientId=client)
+        p.setTimeStep(1 / 480, physicsClientId=client)
+        p.setPhysicsEngineParameter(numSolverIterations=50, physicsClientId=client)
+        table = p.createCollisionShape(p.GEOM_BOX, halfExtents=[1.0, 1.0, 0.025], physicsClientId=client)
+        p.createMultiBody(0.0, table, -1, [0.0, 0.0, -0.025], physicsClientId=client)
+        nodes = rod.nodes_from_centreline(_hairpin(radius, 0.3, 2 * radius + 0.005))
+        chain = RodChain(client, rod, nodes, linear_damping=10.0, angular_damping=0.001, friction=0.8)
+        if not self_collision:
+            for i in range(rod.segments):
+                for j in range(i + 1, rod.segments):
+                    p.setCollisionFilterPair(chain.body, chain.body, chain.segment_links[i], chain.segment_links[j], 0,
+                                             physicsClientId=client)
+        for _ in range(480):
+            chain.apply_springs()
+            p.stepSimulation(physicsClientId=client)
+        line = chain.centreline()
+        return float(np.median(line[-6:, 2])), radius
+    finally:
+        p.disconnect(physicsClientId=client)
+
+
+def test_the_upper_pass_rests_on_the_lower_one():
+    height, radius = _settled_upper_leg_height(self_collision=True)
+    # Square section lying on a square section: centres one width apart, 3r above the table.
+    assert abs(height - 3 * radius) < 0.004
+
+
+def test_without_self_collision_it_would_fall_through():
+    # The same scene with the segments' mutual collisions off: the check above can fail.
+    height, radius = _settled_upper_leg_height(self_collision=False)
+    assert abs(height - radius) < 0.004
