@@ -57,7 +57,10 @@ class URRTDEBackend:
         record_frames: str | Path | None = None,
         connect: Connect = connect_ur_rtde,
         camera: Any = None,
+        gui: bool = False,
     ) -> None:
+        if gui and not dry_run:
+            raise BackendError("--gui opens the twin's window in a dry run; a real cell has no simulator window")
         if frames is not None and not dry_run:
             raise BackendError("recorded frames (--frames) drive a dry run only: add --dry-run")
         if calibration is None and not dry_run:
@@ -83,7 +86,7 @@ class URRTDEBackend:
         self._previous_sigint: Any = None
         try:
             if dry_run:
-                self._start_dry_run(scenario, frames, twin, twin_options or {}, echo or sys.stdout)
+                self._start_dry_run(scenario, frames, twin, {"gui": gui, **(twin_options or {})}, echo or sys.stdout)
             else:
                 self._start_real(connect, camera)
             self._check_arms_ready()

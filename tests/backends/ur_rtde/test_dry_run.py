@@ -1,6 +1,7 @@
 """The dry run: no robot contacted, one printed line per command, the loop closed by frames or a twin."""
 
 import io
+import json
 import re
 from pathlib import Path
 
@@ -138,3 +139,18 @@ def test_dry_run_on_the_pybullet_twin_closes_the_loop_through_its_arms(scenario)
         assert backend.capture().depth.shape == (scenario.camera.height, scenario.camera.width)
     finally:
         backend.close()
+
+
+def test_leobt_run_dry_run_on_recorded_frames_from_the_command_line(frames, tmp_path, capsys):
+    from leobt.cli.main import main
+
+    out = tmp_path / "run"
+    argv = ["run", str(TREES / "pack.yaml"), "--backend", "ur_rtde", "--dry-run", "--frames", str(frames),
+            "--object", "PEF-972", "--box", "270x207x80", "--out", str(out), "--quiet"]
+    assert main(argv) == 1  # the task cannot finish on one recorded frame
+    printed = capsys.readouterr().out.splitlines()
+    stream = [line for line in printed if line.startswith("t=")]
+    assert len(stream) > 100 and all(LINE.match(line) for line in stream)
+    report = json.loads((out / "report.json").read_text())
+    assert "recorded frames are exhausted" in report["reason"]
+    assert report["backend"] == "ur_rtde" and "ground_truth" not in report  # a real cell has no ground truth
