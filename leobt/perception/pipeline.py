@@ -76,14 +76,11 @@ def _skeleton(
     unfit = ""
     if config.method in ("auto", "polar"):
         down_section, raw_section, empty_rays = ray_sections(down, raw, config.polar_step_deg)
-        unfit = polar_fit(down, down_section, empty_rays, config)
-        skeleton = None
+        unfit = polar_fit(down, down_section, empty_rays, config) or crossing_unfit(down, down_section, config)
         if config.method == "polar" or not unfit:
             skeleton = from_sections(down, down_section, raw, raw_section, footprint, True, "polar", camera_xy, config.sampling_correction, config.skeleton_smoothing)
-            if skeleton is not None and not unfit:
-                unfit = crossing_unfit(skeleton.points[1:-1, :2], config.polar_min_crossing_deg)
-        if config.method == "polar" or (skeleton is not None and not unfit):
-            return skeleton, unfit
+            if skeleton is not None or config.method == "polar":
+                return skeleton, unfit
     down_section = centre_line_sections(down, config)
     raw_section = np.where(raw_voxel >= 0, down_section[raw_voxel], -1)
     skeleton = from_sections(down, down_section, raw, raw_section, footprint, False, "graph", camera_xy, config.sampling_correction, config.skeleton_smoothing)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from leobt.perception.config import PerceptionConfig
+from leobt.perception.skeleton import full_range, section_centres
 
 
 def ray_sections(down: np.ndarray, raw: np.ndarray, step_deg: float) -> tuple[np.ndarray, np.ndarray, int]:
@@ -56,9 +57,15 @@ def polar_fit(down: np.ndarray, down_section: np.ndarray, empty_rays: int, confi
     return ""
 
 
-def crossing_unfit(skeleton_xy: np.ndarray, min_crossing_deg: float) -> str:
-    """'' when every ray crosses the skeleton at least ``min_crossing_deg`` steeply, else why
-    not: a ray running obliquely along the object cuts a section of it that is no cross-section."""
+def crossing_unfit(down: np.ndarray, down_section: np.ndarray, config: PerceptionConfig) -> str:
+    """'' when every ray crosses the centre line at least ``polar_min_crossing_deg`` steeply,
+    else why not: a ray running obliquely along the object cuts a section of it that is no
+    cross-section. The centre line is the skeleton's, without its end points (the smoothed
+    means of the full sections), so that a rejection costs no skeleton."""
+    occupied, sections = np.unique(down_section, return_inverse=True)
+    first, last = full_range(sections, len(occupied))
+    keep = (sections >= first) & (sections <= last)
+    skeleton_xy = section_centres(down[keep], sections[keep] - first, last - first + 1, config.skeleton_smoothing)[:, :2]
     if len(skeleton_xy) < 3:
         return "too few rays meet the object"
     ahead = skeleton_xy[np.minimum(np.arange(len(skeleton_xy)) + 2, len(skeleton_xy) - 1)]
@@ -68,6 +75,6 @@ def crossing_unfit(skeleton_xy: np.ndarray, min_crossing_deg: float) -> str:
     ray = skeleton_xy / np.maximum(np.linalg.norm(skeleton_xy, axis=1, keepdims=True), 1e-12)
     sine = np.abs(ray[:, 0] * tangent[:, 1] - ray[:, 1] * tangent[:, 0])
     worst = float(np.degrees(np.arcsin(np.clip(sine.min(), 0, 1))))
-    if worst < min_crossing_deg:
-        return f"a ray crosses the object at {worst:.0f}° (< {min_crossing_deg:g}°)"
+    if worst < config.polar_min_crossing_deg:
+        return f"a ray crosses the object at {worst:.0f}° (< {config.polar_min_crossing_deg:g}°)"
     return ""

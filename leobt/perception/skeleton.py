@@ -68,6 +68,24 @@ def smooth_polyline(points: np.ndarray, passes: int) -> np.ndarray:
     return points
 
 
+def full_range(sections: np.ndarray, count: int) -> tuple[int, int]:
+    """The first and last of the sections 0 … count−1 holding at least 0.8 of the median count:
+    end sections holding only a corner of the object (or an oblique cut of its end) give poor
+    means, so they are left to the skeleton's end points."""
+    counts = np.bincount(sections, minlength=count)
+    full = np.nonzero(counts >= 0.8 * np.median(counts))[0]
+    return int(full[0]), int(full[-1])
+
+
+def section_centres(points: np.ndarray, sections: np.ndarray, count: int, smoothing: int) -> np.ndarray:
+    """The smoothed means (count, 3) of the sections 0 … count−1 (none empty), z their top."""
+    centres = _group_means(points, sections, count)
+    top = np.full(count, -np.inf)
+    np.maximum.at(top, sections, points[:, 2])
+    centres[:, 2] = top
+    return smooth_polyline(centres, smoothing)
+
+
 def section_widths(across: np.ndarray, z: np.ndarray, sections: np.ndarray, count: int, facing: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(ridge, width) of each section from its raw points' signed offsets ``across`` the
     skeleton and heights ``z``; ``facing`` (±1) is the side of each section turned to the camera.
@@ -127,11 +145,7 @@ def from_sections(
     r_ok = r_sec >= 0
     r_pts, r_fp, r_sec = raw[r_keep][r_ok], footprint_m[r_keep][r_ok], r_sec[r_ok]
 
-    # Sections at the ends holding only a corner of the object (fewer than half the median
-    # count) give poor means: they are left to the end points below.
-    counts = np.bincount(d_sec, minlength=n)
-    full = np.nonzero(counts >= 0.8 * np.median(counts))[0]
-    first, last = int(full[0]), int(full[-1])
+    first, last = full_range(d_sec, n)
     if last - first < 1:
         return None
     head_raw, tail_raw = r_pts[r_sec <= first], r_pts[r_sec >= last]
@@ -140,11 +154,7 @@ def from_sections(
     r_pts, r_fp, r_sec = r_pts[keep_r], r_fp[keep_r], r_sec[keep_r] - first
     n = last - first + 1
 
-    centres = _group_means(d_pts, d_sec, n)
-    top = np.full(n, -np.inf)
-    np.maximum.at(top, d_sec, d_pts[:, 2])
-    centres[:, 2] = top
-    centres = smooth_polyline(centres, smoothing)
+    centres = section_centres(d_pts, d_sec, n, smoothing)
     tangent = np.gradient(centres[:, :2], axis=0)
     if n >= 3:
         tangent[0], tangent[-1] = centres[2, :2] - centres[0, :2], centres[-1, :2] - centres[-3, :2]
