@@ -3,7 +3,9 @@ doc: >
   nearer to P^O, then loop grasp, place, release and (when the other arm is now nearer) change
   the active arm, until no object points are outside the box; the task succeeds when the
   shape difference e has converged to e* = d_O/2. Each cycle ends with the observation that
-  starts the next one (the paper measures e at the beginning of every loop).
+  starts the next one (the paper measures e at the beginning of every loop). When nothing is
+  left outside, both arms go back to x(t0) (Reset, "needed to visually observe the object")
+  and a last observation, with nothing occluding the box, gives the final e.
 defaults:
   delta_h_m: 0.08     # Δh, Hover's height above a reference
   delta_f_m: 0.012    # Δf, Fix's height above the centre line z* (a PEF-38 rod's top is at 0.019)
@@ -39,4 +41,14 @@ root:
                     children:
                       - active_is_nearest
                       - subtree: {file: change.yaml}
+      - sequence:
+          name: clear-view
+          children:
+            - movement: {arm: active, gripper: keep, primitive: reset}
+            - movement: {arm: assistant, gripper: keep, primitive: leave}
+            - movement: {arm: assistant, gripper: open, primitive: reset}
+      - retry:
+          name: final-look
+          attempts: 3
+          child: observe
       - e_converged: {tolerance: 0.25}

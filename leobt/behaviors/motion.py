@@ -4,7 +4,10 @@ Each plans a jerk-limited trajectory from the arm's measured pose (leobt.motion.
 starts it; the node is RUNNING until the backend reports it complete. The commanded poses u:
 
 - Hover: Δh above a reference, following the object's curve P^O (grasp) or the template P*
-  (place, fix) rather than a straight line at constant height: u = [x*, y*, z* + Δh, θ*];
+  (place, fix) rather than a straight line at constant height: u = [x*, y*, z* + Δh, θ*].
+  It joins the curve at the point nearest to the arm (the paper's rule), except towards p^F:
+  the assistant joins the template beyond p^F (seen from p^L), so it never follows the
+  template over the active arm standing at p^L;
 - Approach: to z* of a reference (the object's centre line), at the current x, y, θ;
 - Fix: to the object's surface z* + Δf, pressing it: u = [x, y, z* + Δf, θ];
 - Leave: back to the initial height: u = [x, y, z(t0), θ];
@@ -74,17 +77,26 @@ class Hover(EndEffectorMotion):
         self.target = target
         self.delta_h_m = delta_h_m
 
-    def curve(self) -> tuple[np.ndarray, int]:
-        """The curve to follow and the index of the reference point on it."""
+    def curve(self, current: Pose4) -> tuple[np.ndarray, int, int | None]:
+        """The curve to follow, the index of the reference point on it, and the entry index
+        (None: the curve point nearest to the arm, the paper's rule)."""
         refs, model = self.read("/refs"), self.read("/model")
         if self.target == "grasp":
-            return skeleton_with_point(model.skeleton, refs.grasping.position)
-        return model.template.points, refs.k if self.target == "place" else refs.f
+            return (*skeleton_with_point(model.skeleton, refs.grasping.position), None)
+        index = refs.k if self.target == "place" else refs.f
+        curve = np.array(model.template.points, dtype=float)
+        curve[index] = self.reference(self.target).position  # the pose x* (p^L may be inset from a wall)
+        if self.target == "place":
+            return curve, index, None
+        return curve, index, fixing_entry(curve, refs.k, refs.f, current.position)
 
     def plan(self, arm: Arm, current: Pose4) -> Trajectory:
-        curve, index = self.curve()
+        curve, index, entry = self.curve(current)
         yaw = self.reference(self.target).theta
-        return hover_follow(current.as_array(), curve, index, self.delta_h_m, self.backend.box, yaw, self.backend.motion_limits)
+        return hover_follow(
+            current.as_array(), curve, index, self.delta_h_m, self.backend.box, yaw, self.backend.motion_limits,
+            entry_index=entry,
+        )
 
 
 class Approach(EndEffectorMotion):
@@ -136,6 +148,14 @@ class Reset(EndEffectorMotion):
     def plan(self, arm: Arm, current: Pose4) -> Trajectory:
         path = reset_waypoints(current.as_array(), self.backend.home_pose(arm).as_array(), self.backend.box)
         return through_waypoints(path, self.backend.motion_limits)
+
+
+def fixing_entry(template: np.ndarray, k: int, f: int, position: np.ndarray) -> int:
+    """Where the assistant's Hover to p^F joins the template: the point nearest to the arm
+    among those beyond p^F from p^L, so the follow never passes over the active arm at p^L."""
+    beyond = np.arange(0, f + 1) if f < k else np.arange(f, len(template))
+    horizontal = np.linalg.norm(template[beyond, :2] - np.asarray(position)[:2], axis=1)
+    return int(beyond[int(np.argmin(horizontal))])
 
 
 def skeleton_with_point(skeleton: np.ndarray, point: np.ndarray) -> tuple[np.ndarray, int]:

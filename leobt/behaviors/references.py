@@ -28,10 +28,12 @@ class PlanReferences(Leaf):
         placing_offset_m: float,
         fixing_distance_m: float,
         min_advance_m: float,
+        wall_clearance_m: float,
+        end_margin_m: float,
         remap: Mapping[str, str] | None = None,
     ) -> None:
         super().__init__(name=name, remap=remap)
-        self.parameters = ReferenceParameters(placing_offset_m, fixing_distance_m, min_advance_m)
+        self.parameters = ReferenceParameters(placing_offset_m, fixing_distance_m, min_advance_m, wall_clearance_m, end_margin_m)
 
     def update(self) -> Status:
         try:

@@ -13,9 +13,22 @@ Where the paper is silent leobt decides, and says so here:
   reports k = 26, 64, 110 for its three cycles; leobt then needs a fourth cycle for the last
   254 mm, which the paper's third cycle packs without saying how);
 - when no crossing remains on the active side, or the one found would leave a tail shorter
-  than ``min_advance_m``, p^L is the template's last point: this cycle places the end;
+  than ``min_advance_m``, this cycle places the end: p^L is the template point
+  ``end_margin_m`` before p*_M (p^G as far from the object's end), so the jaws close on the
+  object and not on its rounded tip, which perception places least well; the last few
+  centimetres follow the grasp;
+- except in the first cycle (less than ``min_advance_m`` packed): a stiff object held by its
+  far end cannot be laid along the template from outside the box, so the first cycle always
+  takes the first crossing, which drags the first end into the box, however short the tail;
 - when both or neither p^F candidates lie on the assistant's side, the one before p^L (on the
-  part already placed) is taken.
+  part already placed) is taken;
+- the placing pose is inset from the box's inner walls: the template lays the outer loop's
+  centre line d_O/2 from a wall, but the active arm places the object still holding it, with
+  a finger on each side, so a finger would have to sit inside the wall. p^L's pose is moved
+  (per axis) so the centre line is at least d_O/2 + ``wall_clearance_m`` from every wall: room
+  for the finger (8 mm thick in the simulated grippers) and a margin. A real gripper has the
+  same problem; after the release the foam relaxes towards the wall (the report's similarity
+  and e say what the inset costs). p^L's index k and the template itself are unchanged.
 """
 
 from __future__ import annotations
@@ -33,11 +46,15 @@ from leobt.geometry.template import Template
 
 @dataclass(frozen=True)
 class ReferenceParameters:
-    """δ_l, δ_f (paper values for PEF-972: 50 mm and 100 mm) and the minimum advance per cycle."""
+    """δ_l, δ_f (paper values for PEF-972: 50 mm and 100 mm), the minimum advance per cycle,
+    the placing pose's clearance from the walls beyond d_O/2 (a finger's room) and how far
+    from the object's end the last grasp closes."""
 
     delta_l_m: float = 0.050
     delta_f_m: float = 0.100
     min_advance_m: float = 0.150
+    wall_clearance_m: float = 0.014
+    end_margin_m: float = 0.03
 
 
 @dataclass(frozen=True)
@@ -59,18 +76,27 @@ def _yaw_at(frames: np.ndarray, index: int) -> float:
     return gripper_yaw(np.array([np.cos(frame_yaw(frame)), np.sin(frame_yaw(frame))]))
 
 
+def end_index(template: Template, end_margin_m: float) -> int:
+    """The template point that places the object's end: the last one ``end_margin_m`` or more
+    from p*_M, so the jaws close on the object rather than on its very tip."""
+    far_enough = np.nonzero(template.length_to_end >= end_margin_m - 1e-9)[0]
+    return int(far_enough[-1]) if len(far_enough) else 0
+
+
 def placing_index(template: Template, s: int, active: Arm, params: ReferenceParameters) -> int:
     """k for p^L: the first crossing of x = side·δ_l at least ``min_advance`` past p*_s."""
     x = template.points[:, 0] - active.side * params.delta_l_m
     start_s = template.arclength[s - 1] if s > 0 else 0.0
+    end = end_index(template, params.end_margin_m)
+    first_cycle = start_s < params.min_advance_m  # the first end is not yet in the box
     crossing = np.nonzero(x[:-1] * x[1:] <= 0)[0]
     for i in crossing:
         k = int(i if abs(x[i]) <= abs(x[i + 1]) else i + 1)
         if k >= s and template.arclength[k] - start_s >= params.min_advance_m - 1e-9:
-            if template.length_to_end[k] < params.min_advance_m:
+            if template.length_to_end[k] < params.min_advance_m and not first_cycle:
                 break  # a tail shorter than one advance: place the end itself instead
-            return k
-    return template.count - 1
+            return min(k, end)
+    return end
 
 
 def fixing_index(template: Template, k: int, active: Arm, delta_f_m: float) -> int:
@@ -84,6 +110,15 @@ def fixing_index(template: Template, k: int, active: Arm, delta_f_m: float) -> i
     assistant_side = active.other.side
     on_side = [c for c in candidates if (template.points[c, 0] - template.points[k, 0]) * assistant_side > 0]
     return on_side[0] if len(on_side) == 1 else candidates[0]
+
+
+def inset_from_walls(point: np.ndarray, template: Template, clearance_m: float) -> np.ndarray:
+    """The point moved (per axis) to at least d_O/2 + clearance inside the box's inner walls."""
+    margin = template.leo.width_m / 2 + clearance_m
+    half = np.array([template.box.length_m / 2, template.box.width_m / 2]) - margin
+    inset = np.array(point, dtype=float)
+    inset[:2] = np.clip(inset[:2], -np.maximum(half, 0.0), np.maximum(half, 0.0))
+    return inset
 
 
 def reference_points(
@@ -109,7 +144,8 @@ def reference_points(
     along = cumulative_length(skeleton)
     g = int(np.clip(np.searchsorted(along, along[-1] - length_to_end), 0, len(skeleton) - 2))
     grasp_yaw = _yaw_at(object_frames(skeleton), g)
-    p_l, p_f = template.points[k], template.points[f]
+    p_l = inset_from_walls(template.points[k], template, params.wall_clearance_m)
+    p_f = template.points[f]
     return ReferencePoints(
         k=k,
         f=f,
@@ -117,7 +153,7 @@ def reference_points(
         grasping=Pose4(p_g[0], p_g[1], p_g[2], grasp_yaw),
         fixing=Pose4(p_f[0], p_f[1], p_f[2], _yaw_at(frames, f)),
         active=active,
-        is_end=k == template.count - 1,
+        is_end=k == end_index(template, params.end_margin_m),
     )
 
 

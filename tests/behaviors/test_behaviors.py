@@ -111,8 +111,10 @@ def test_pack_loops_the_four_behaviors_until_nothing_is_outside_and_e_converges(
     calls = [call for call in backend.calls if call[0] != "capture"]
     # cycle 1 by Left; then Right is nearer to what is left: change; cycle 2 by Right
     swapped = [(name, {L: R, R: L}.get(arm, arm), detail) for name, arm, detail in GRASP + PLACE + RELEASE]
-    assert calls == GRASP + PLACE + RELEASE + CHANGE + swapped
-    assert backend.captures == 3
+    # then both arms leave the view (Right, active, resets; Left, pressing, leaves, opens, resets)
+    clear_view = [motion(R), motion(L), gripper(L, "open"), motion(L)]
+    assert calls == GRASP + PLACE + RELEASE + CHANGE + swapped + clear_view
+    assert backend.captures == 4  # before each cycle, after the last one, and with the view clear
     assert Blackboard.get("/cycle") == 2
     history_e = Blackboard.get("/history")
     assert [round(d.s / d.m, 1) for d in history_e][0] == 0.0 and history_e[-1].s == history_e[-1].m

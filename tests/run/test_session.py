@@ -50,7 +50,7 @@ def test_a_run_writes_its_report_plots_and_trace(scenario, tmp_path, scripted_re
     for key in ("success", "cycles", "e_star_mm", "e_final_mm", "history", "length_mm", "width_mm",
                 "similarity_mean_mm", "similarity_var_mm2", "sim_time_s", "wall_time_s", "ticks", "seed", "versions"):
         assert key in report, key
-    assert report["cycles"] == 2 and len(report["history"]) == 3  # an observation before each cycle and at the end
+    assert report["cycles"] == 2 and len(report["history"]) == 4  # before each cycle, after the last, with the view clear
     assert report["e_star_mm"] == pytest.approx(19.0)
     assert abs(report["e_final_mm"] - 19.0) <= 0.25 * 19.0
     assert report["history"][0]["e_in_mm"] == 0.0  # nothing packed at the start (the paper's figure)

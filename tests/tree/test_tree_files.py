@@ -53,7 +53,7 @@ def test_a_backend_without_a_camera_is_refused_naming_the_node():
     with pytest.raises(CapabilityError) as caught:
         check_capabilities(spec, {Capability.MOTION, Capability.GRIPPER}, "backend 'blind'")
     lines = str(caught.value).splitlines()
-    assert len(lines) == 2  # the two observe nodes
+    assert len(lines) == 3  # the three observe nodes: first look, each cycle's look, final look
     assert all("observe" in line and "needs camera, which backend 'blind' lacks" in line and "pack.yaml:" in line for line in lines)
 
 

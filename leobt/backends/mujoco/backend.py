@@ -7,7 +7,9 @@ Same semantics as the PyBullet backend, on another engine:
   links follow it through the shared closed-form inverse kinematics.
 - Close: the fingers move together; when they reach the object's width with part of the object
   between them, the enclosed segments are welded to the gripper (a grasp). Closing on nothing
-  closes the fingers fully and FAILs with the reason. Open: the welds go, the fingers part.
+  closes the fingers fully (holding() false). Open: the welds go, the fingers part until fully
+  open or until a finger touches a wall, the table or the other gripper (a force-limited
+  gripper stops there; the release succeeds if the fingers parted wider than the object).
 - Fix is a motion like any other: the closed fingers press on the rod through contacts.
 - Guards every control period (NaN, exploding speeds, the object through the table or a wall,
   MuJoCo's own instability warning, a gripper driven into the table or a wall) set a fault that
@@ -59,6 +61,11 @@ _INSTABILITY_WARNINGS = {
     mujoco.mjtWarning.mjWARN_BADQACC: "acceleration",
 }
 """MuJoCo's own checks: on these it resets the state to the model's reference, so they must end the run."""
+FINGER_CONTACT_M = 0.0005
+"""Opening fingers stop when one comes this close to a wall, the table or the other gripper:
+a force-limited gripper stops on what it meets instead of pushing through it."""
+RELEASE_MARGIN_M = 0.004
+"""Fingers stopped while opening have released the object if they parted this much wider than it."""
 STARTUP_SETTLE_S = 0.5
 """The rod is let settle on the table this long before the clock starts (its start is not at rest)."""
 
@@ -100,7 +107,7 @@ class MuJoCoBackend:
         self.control_period_s = self.options.control_period_s
         self.motion_limits = MotionLimits()
         self.rod = RodDiscretization(scenario.leo, segments=self.options.segments, inertia_scale=1.0)
-        self.gripper = GripperGeometry.for_object(scenario.leo)
+        self.gripper = GripperGeometry.for_object(scenario.leo, scenario.box)
         self.mjcf = scene_xml(scenario, self.options, self.rod, self.gripper)
         self.model = mujoco.MjModel.from_xml_string(self.mjcf)
         self.data = mujoco.MjData(self.model)
@@ -305,6 +312,9 @@ class MuJoCoBackend:
                 if state.motion_command and state.status.state is CommandState.RUNNING:
                     state.status = CommandStatus(CommandState.SUCCEEDED)
         if state.gap_target_m is not None:
+            if not state.closing and self._finger_blocked(arm):
+                self._stop_opening(arm)
+                return
             speed = (self.gripper.opening_m - self.gripper.closed_gap_m) / self.options.gripper_stroke_s
             change = state.gap_target_m - state.gap_m
             state.gap_m += math.copysign(min(abs(change), speed * dt), change)
@@ -315,6 +325,31 @@ class MuJoCoBackend:
                     self._finish_closing(arm)
                 elif state.status.state is CommandState.RUNNING and not state.motion_command:
                     state.status = CommandStatus(CommandState.SUCCEEDED)
+
+    def _finger_blocked(self, arm: Arm) -> bool:
+        """Whether a finger touches a wall, the table or the other gripper: opening stops there."""
+        from_to = np.zeros(6)
+        obstacles = list(self._obstacles) + self._gripper_geoms[arm.other]
+        return any(
+            mujoco.mj_geomDistance(self.model, self.data, finger, obstacle, 0.01, from_to) < FINGER_CONTACT_M
+            for finger in self._fingers[arm]
+            for obstacle in obstacles
+        )
+
+    def _stop_opening(self, arm: Arm) -> None:
+        """The fingers stopped on an obstacle: released if they parted wider than the object."""
+        state = self._arms[arm]
+        state.gap_target_m = None
+        if state.status.state is not CommandState.RUNNING or state.motion_command:
+            return
+        if state.gap_m >= self.gripper.held_gap_m + RELEASE_MARGIN_M:
+            state.status = CommandStatus(CommandState.SUCCEEDED)
+        else:
+            state.status = CommandStatus(
+                CommandState.FAILED,
+                f"the {arm.value} gripper's fingers stopped on an obstacle at a {state.gap_m * 1e3:.1f} mm gap, "
+                f"not wider than the object ({self.gripper.held_gap_m * 1e3:.1f} mm)",
+            )
 
     def _finish_closing(self, arm: Arm) -> None:
         """The fingers reached their target: weld what they enclose, or report closing on nothing."""

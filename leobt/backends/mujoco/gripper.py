@@ -1,10 +1,13 @@
 """The parallel gripper: its sizes, and the force-limited drive that carries it.
 
-The sizes are the PyBullet gripper's (leobt.backends.pybullet.gripper), so both engines grasp
+The sizes follow the PyBullet gripper's (leobt.backends.pybullet.gripper), so both engines grasp
 and press alike: the tool point (TCP) is centred between the fingers; the fingers open to d_O
 plus max(20 mm, 0.3·d_O), reach 0.6·d_O/2 under the TCP (a gripper closing on a rod lying on
-the table stays clear of the table) and d_O/2 + 10 mm over it, are max(30 mm, d_O/2) long along
-the tool's x-axis and 8 mm thick. They close to the object's width when it lies between them,
+the table stays clear of the table), are max(30 mm, d_O/2) long along the tool's x-axis and
+8 mm thick. They reach up to the palm max(d_O/2, h_B − d_O/2) + 10 mm over the TCP: long enough
+that the palm (wider than the open jaws) stays 10 mm above the rim while the jaws hold the
+object on the box's floor next to a wall, as a packing gripper's fingers must (with the
+shorter d_O/2 + 10 mm the palm hit the wall at the first placement). They close to the object's width when it lies between them,
 fully on nothing, in 0.25 s.
 
 The drive: the gripper is a 0.4 kg body on joints x, y, z, θ (gravity compensated, like an arm
@@ -20,10 +23,12 @@ import math
 from dataclasses import dataclass
 
 from leobt.backends.sim.jaws import JawSpace
-from leobt.catalog import LEO
+from leobt.catalog import LEO, Box
 
 FINGER_THICKNESS_M = 0.008
 PALM_HEIGHT_M = 0.03
+PALM_RIM_CLEARANCE_M = 0.01
+"""How far the palm stays above the rim (or the object's top) while the jaws hold the object."""
 CLOSED_GAP_M = 0.002
 GRIPPER_MASS_KG = 0.4
 GRIPPER_INERTIA_KGM2 = 5e-4
@@ -47,14 +52,14 @@ class GripperGeometry:
     palm_height_m: float = PALM_HEIGHT_M
 
     @classmethod
-    def for_object(cls, leo: LEO) -> GripperGeometry:
+    def for_object(cls, leo: LEO, box: Box) -> GripperGeometry:
         width = leo.width_m
         return cls(
             opening_m=width + max(0.02, 0.3 * width),
             object_width_m=width,
             finger_length_m=max(0.03, 0.5 * width),
             reach_below_m=0.6 * width / 2,
-            reach_above_m=width / 2 + 0.01,
+            reach_above_m=max(width / 2, box.height_m - width / 2) + PALM_RIM_CLEARANCE_M,
         )
 
     @property
