@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import open3d as o3d
+from scipy.ndimage import binary_dilation
 
 from leobt.catalog import Box
 from leobt.perception.ceiling import above_object
@@ -91,16 +92,25 @@ def extract(frame: DepthFrame, box: Box, config: PerceptionConfig) -> RawCloud:
     normal, offset = (plane[:3], plane[3]) if plane is not None else (np.array([0.0, 0.0, 1.0]), 0.0)
     # height = n·(R q + t) + offset with q = depth·(a_u, b_v, 1): linear in depth, separable in u, v.
     m = frame.T_box_camera[:3, :3].T @ normal
-    slope = m[0] * a[None, :] + m[1] * b[:, None] + m[2]
-    with np.errstate(invalid="ignore"):
-        height = depth * slope + (normal @ frame.T_box_camera[:3, 3] + offset)
-        keep = valid & (height > config.table_clearance_m) & (height < box.height_m + config.max_height_above_box_m)
-    rows, cols = np.nonzero(keep)
+    base = normal @ frame.T_box_camera[:3, 3] + offset
+    low, high = config.table_clearance_m, box.height_m + config.max_height_above_box_m
+
+    def in_slab(rows: np.ndarray, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(heights of the given pixels, which of them lie between the table and the ceiling)."""
+        with np.errstate(invalid="ignore"):
+            height = depth[rows, cols] * (m[0] * a[cols] + m[1] * b[rows] + m[2]) + base
+        return height, valid[rows, cols] & (height > low) & (height < high)
+
+    rows, cols = _near_candidates(frame.shape, config.coarse_stride_px, in_slab)
+    height, keep_px = in_slab(rows, cols)
+    rows, cols, height = rows[keep_px], cols[keep_px], height[keep_px]
     if config.support_jump_m > 0:
+        keep = np.zeros(frame.shape, dtype=bool)
+        keep[rows, cols] = True
         solid = _supported(depth, keep, rows, cols, config.support_jump_m, config.min_support)
-        rows, cols = rows[solid], cols[solid]
+        rows, cols, height = rows[solid], cols[solid], height[solid]
     points = _points(frame, rows, cols, a, b)
-    points[:, 2] = height[rows, cols]
+    points[:, 2] = height
     off_walls = ~_on_walls(points, box, config)
     points, rows, cols = points[off_walls], rows[off_walls], cols[off_walls]
     below = ~above_object(points, config)
@@ -115,6 +125,18 @@ def extract(frame: DepthFrame, box: Box, config: PerceptionConfig) -> RawCloud:
     edge = points[border | ~inside_view]
     keep_points = inside_view & ~border
     return RawCloud(points[keep_points], footprint[keep_points], edge, valid_fraction, plane)
+
+
+def _near_candidates(shape: tuple[int, int], stride: int, in_slab) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, cols) of the pixels worth testing in full: every ``stride``-th pixel is tested
+    first, and the pixels within a tile of a hit are returned (an object spanning more than
+    1.5 strides always holds samples, so none of its pixels is lost; the table, most of the
+    image, is tested at a 1/stride² share of its pixels)."""
+    h, w = shape
+    grid_rows, grid_cols = np.meshgrid(np.arange(0, h, stride), np.arange(0, w, stride), indexing="ij")
+    hits = in_slab(grid_rows.ravel(), grid_cols.ravel())[1].reshape(grid_rows.shape)
+    near = binary_dilation(hits, structure=np.ones((3, 3), dtype=bool))
+    return np.nonzero(np.repeat(np.repeat(near, stride, axis=0), stride, axis=1)[:h, :w])
 
 
 def _supported(depth: np.ndarray, keep: np.ndarray, rows: np.ndarray, cols: np.ndarray, jump_m: float, least: int) -> np.ndarray:

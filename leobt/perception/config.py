@@ -27,6 +27,9 @@ class PerceptionConfig:
     # A candidate pixel needs min_support of its 4 neighbours to be candidates within this depth.
     support_jump_m: float = 0.008  # 0 keeps every pixel
     min_support: int = 2
+    # Candidates are sought on every n-th pixel first, then in full near the hits: objects must
+    # span more than 1.5 n pixels (a 30 mm rod 1.1 m below an L515: 12 px); 1 tests every pixel.
+    coarse_stride_px: int = 4
     table_clearance_m: float = 0.006  # points lower than this are the table or the box floor
     # The ceiling: arms and grippers are above the object; what is higher than h_B + this is cut.
     max_height_above_box_m: float = 0.06
