@@ -12,9 +12,7 @@ palm's sides are vertical, so its cells jump from the object's top to the palm's
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
-
+from leobt.perception.cells import Cells
 from leobt.perception.config import PerceptionConfig
 
 
@@ -27,34 +25,20 @@ def above_object(points: np.ndarray, config: PerceptionConfig) -> np.ndarray:
     """(n,) True for the points that rise above the object (gripper bodies and fingers)."""
     if len(points) == 0:
         return np.zeros(0, dtype=bool)
-    cell = config.ceiling_cell_m
-    keys = np.floor(points[:, :2] / cell).astype(np.int64)
-    keys -= keys.min(axis=0)
-    span = keys.max(axis=0) + 2  # a free column and row, so that shifted keys never wrap
-    flat = keys[:, 0] * span[1] + keys[:, 1]
-    occupied, point_cell = np.unique(flat, return_inverse=True)
-    top = np.full(len(occupied), -np.inf)
-    np.maximum.at(top, point_cell, points[:, 2])
+    cells = Cells.of(points[:, :2], config.ceiling_cell_m)
+    top = np.full(len(cells), -np.inf)
+    np.maximum.at(top, cells.of_point, points[:, 2])
     height = object_height(top)
     margin = config.ceiling_margin_m + config.ceiling_margin_ratio * height
     low = points[:, 2] <= height + margin
-    seed = np.ones(len(occupied), dtype=bool)
-    np.logical_and.at(seed, point_cell, low)  # a cell whose points are all below their ceiling
+    seed = np.ones(len(cells), dtype=bool)
+    np.logical_and.at(seed, cells.of_point, low)  # a cell whose points are all below their ceiling
     if seed.all():
         return np.zeros(len(points), dtype=bool)
     # Neighbouring cells (8-connected) join when their tops differ by no more than a climb.
-    step = cell * np.tan(np.radians(config.climb_slope_deg))
-    rows, cols = [], []
-    for offset in (span[1], 1, span[1] + 1, span[1] - 1):
-        neighbour = np.searchsorted(occupied, occupied + offset)
-        found = neighbour < len(occupied)
-        found[found] = occupied[neighbour[found]] == occupied[found] + offset
-        a, b = np.nonzero(found)[0], neighbour[found]
-        smooth = np.abs(top[a] - top[b]) <= step
-        rows.append(a[smooth])
-        cols.append(b[smooth])
-    rows, cols = np.concatenate(rows), np.concatenate(cols)
-    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(len(occupied), len(occupied)))
-    labels = connected_components(graph, directed=False)[1]
+    step = config.ceiling_cell_m * np.tan(np.radians(config.climb_slope_deg))
+    a, b = cells.neighbour_pairs()
+    smooth = np.abs(top[a] - top[b]) <= step
+    labels = cells.labels(a[smooth], b[smooth])
     reached = np.isin(labels, labels[seed])
-    return ~low & ~reached[point_cell]
+    return ~low & ~reached[cells.of_point]
