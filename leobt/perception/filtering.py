@@ -25,15 +25,17 @@ def voxel_downsample(points: np.ndarray, voxel_m: float) -> tuple[np.ndarray, np
     return centroids, inverse
 
 
-def weighted_smooth(points: np.ndarray, radius_m: float, sigma_m: float, neighbours: int = 8) -> np.ndarray:
-    """Each point replaced by the Gaussian-weighted mean of its ``neighbours`` nearest within
-    ``radius_m`` (itself included): the weighted filter that removes depth noise. On a surface
-    of voxels half of sigma wide the 8 nearest are the ring within about 1.4 sigma, which holds
-    most of the weight; taking all within the radius took twice as long (one KD-tree query)."""
-    distance, index = cKDTree(points).query(points, k=min(neighbours, len(points)), distance_upper_bound=radius_m)
-    weight = np.exp(-0.5 * (distance / sigma_m) ** 2)  # 0 where no neighbour (distance inf)
-    padded = np.vstack([points, np.zeros((1, 3))])  # missing neighbours have index len(points)
-    return np.sum(weight[..., None] * padded[index], axis=1) / weight.sum(axis=1, keepdims=True)
+def weighted_smooth(points: np.ndarray, radius_m: float, sigma_m: float) -> np.ndarray:
+    """Each point replaced by the Gaussian-weighted mean of the points within ``radius_m``
+    (itself included): the weighted filter that removes depth noise. The pairs come from one
+    KD-tree query: half the time of a query of the 8 nearest on the bench's frames)."""
+    pairs = cKDTree(points).query_pairs(radius_m, output_type="ndarray")
+    weight = np.exp(-0.5 * (np.linalg.norm(points[pairs[:, 0]] - points[pairs[:, 1]], axis=1) / sigma_m) ** 2)
+    a, b = np.concatenate([pairs[:, 0], pairs[:, 1]]), np.concatenate([pairs[:, 1], pairs[:, 0]])
+    weight = np.concatenate([weight, weight])
+    total = 1.0 + np.bincount(a, weight, minlength=len(points))
+    sums = np.column_stack([points[:, k] + np.bincount(a, weight * points[b, k], minlength=len(points)) for k in range(3)])
+    return sums / total[:, None]
 
 
 def components(points_xy: np.ndarray, radius_m: float) -> np.ndarray:
