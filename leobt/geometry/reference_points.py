@@ -17,6 +17,9 @@ Where the paper is silent leobt decides, and says so here:
   ``end_margin_m`` before p*_M (p^G as far from the object's end), so the jaws close on the
   object and not on its rounded tip, which perception places least well; the last few
   centimetres follow the grasp;
+- with nothing packed, perception cannot know which end of P^O is the first one when both lie
+  beside the box (it orders from the end nearer to the box); the first end is the one that
+  goes to p*_1, so P^O is taken from its end nearer to p*_1;
 - except in the first cycle (less than ``min_advance_m`` packed): a stiff object held by its
   far end cannot be laid along the template from outside the box, so the first cycle always
   takes the first crossing, which drags the first end into the box, however short the tail;
@@ -83,12 +86,23 @@ def end_index(template: Template, end_margin_m: float) -> int:
     return int(far_enough[-1]) if len(far_enough) else 0
 
 
+def _nothing_packed(template: Template, s: int, params: ReferenceParameters) -> bool:
+    """Less than one advance packed: the first end is not yet held in the box."""
+    return (template.arclength[s - 1] if s > 0 else 0.0) < params.min_advance_m
+
+
+def _nearer_first_end_last(skeleton: np.ndarray, template: Template) -> bool:
+    """Whether P^O's last point, not its first, is the end nearer to p*_1, where the first end goes."""
+    corner = template.points[0, :2]
+    return bool(np.linalg.norm(skeleton[-1, :2] - corner) < np.linalg.norm(skeleton[0, :2] - corner))
+
+
 def placing_index(template: Template, s: int, active: Arm, params: ReferenceParameters) -> int:
     """k for p^L: the first crossing of x = side·δ_l at least ``min_advance`` past p*_s."""
     x = template.points[:, 0] - active.side * params.delta_l_m
     start_s = template.arclength[s - 1] if s > 0 else 0.0
     end = end_index(template, params.end_margin_m)
-    first_cycle = start_s < params.min_advance_m  # the first end is not yet in the box
+    first_cycle = _nothing_packed(template, s, params)
     crossing = np.nonzero(x[:-1] * x[1:] <= 0)[0]
     for i in crossing:
         k = int(i if abs(x[i]) <= abs(x[i + 1]) else i + 1)
@@ -135,6 +149,8 @@ def reference_points(
     skeleton = np.asarray(skeleton, dtype=float)
     if len(skeleton) < 2:
         raise ValueError("the skeleton P^O needs at least two points to place a grasp")
+    if _nothing_packed(template, s, params) and _nearer_first_end_last(skeleton, template):
+        skeleton = skeleton[::-1]
     k = placing_index(template, s, active, params)
     f = fixing_index(template, k, active, params.delta_f_m)
     frames = template_frames(template.points)

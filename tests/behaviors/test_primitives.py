@@ -16,6 +16,7 @@ from scripted_backend import Outcome, ScriptedBackend
 from ticking import run_ticks, run_until_done, tree_from_yaml
 
 from leobt.arms import Arm
+from leobt.catalog import parse_box, parse_object
 from leobt.geometry.pose import Pose4
 from leobt.geometry.reference_points import reference_points
 from leobt.geometry.template import spiral_template
@@ -195,3 +196,16 @@ def test_close_without_hold_just_closes_on_nothing(scenario, tmp_path):
     history = run_until_done(tree, backend)
     assert [h["close"] for h in history] == [R, R, S]
     assert backend.gripper_closed(Arm.RIGHT) and not backend.holding(Arm.RIGHT)
+
+
+def test_the_assistant_joins_the_template_beyond_p_f_never_over_the_active_arm():
+    from leobt.behaviors.motion import fixing_entry
+
+    template = spiral_template(parse_box("270x207x80"), parse_object("PEF-972")).points
+    k, f = 28, 12  # p^F before p^L along the template (the Right arm assists the Left)
+    right_home = np.array([0.195, 0.0])  # nearer to the right semicircle, far beyond p^L
+    entry = fixing_entry(template, k, f, right_home)
+    assert entry <= f
+    assert entry == int(np.argmin(np.linalg.norm(template[: f + 1, :2] - right_home, axis=1)))
+    # p^F after p^L: the entry is at or after p^F
+    assert fixing_entry(template, 28, 60, right_home) >= 60

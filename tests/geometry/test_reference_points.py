@@ -60,3 +60,49 @@ def test_nearest_arm_is_the_one_closer_to_the_outside_part():
     bases = {Arm.LEFT: np.array([-0.4, 0.0]), Arm.RIGHT: np.array([0.4, 0.0])}
     assert nearest_arm(straight_skeleton(0.8), bases) is Arm.LEFT
     assert nearest_arm(straight_skeleton(0.8) * [-1, 1, 1], bases) is Arm.RIGHT
+
+
+def test_the_placing_pose_leaves_a_finger_room_from_the_wall():
+    # The first placement lies on the outer loop, whose centre line is about d_O/2 from the −y wall.
+    template = spiral_template(BOX, PEF, points=150)
+    refs = reference_points(template, 0, straight_skeleton(PEF.length_m), Arm.LEFT, PARAMS)
+    wall_y = -BOX.width_m / 2
+    assert PEF.width_m / 2 <= template.points[refs.k, 1] - wall_y < PEF.width_m / 2 + PARAMS.wall_clearance_m
+    assert refs.placing.y - wall_y == pytest.approx(PEF.width_m / 2 + PARAMS.wall_clearance_m)
+    assert refs.placing.x == pytest.approx(template.points[refs.k, 0])  # far from the ±x walls: unchanged
+
+
+def test_the_last_cycle_grasps_end_margin_before_the_end():
+    # PUF-250 in 314x232: no crossing is left after the first one, so the second cycle places the end.
+    box, leo = parse_box("314x232x80"), parse_object("PUF-250")
+    template = spiral_template(box, leo, points=150)
+    skeleton = straight_skeleton(leo.length_m, 400)
+    first = reference_points(template, 0, skeleton, Arm.LEFT, PARAMS)
+    last = reference_points(template, first.k + 1, skeleton, Arm.LEFT, PARAMS)
+    assert last.is_end and not first.is_end
+    assert template.length_to_end[last.k] >= PARAMS.end_margin_m
+    assert template.length_to_end[last.k] < PARAMS.end_margin_m + template.spacing_m
+    to_end = np.hypot(last.grasping.x - skeleton[-1, 0], last.grasping.y - skeleton[-1, 1])
+    assert to_end == pytest.approx(template.length_to_end[last.k], abs=1e-6)
+
+
+def test_the_first_cycle_drags_the_first_end_in_at_the_first_crossing_even_with_a_short_tail():
+    # PUF-250: the first crossing of x = −δ_l leaves a tail shorter than one advance.
+    box, leo = parse_box("314x232x80"), parse_object("PUF-250")
+    template = spiral_template(box, leo, points=150)
+    refs = reference_points(template, 0, straight_skeleton(leo.length_m), Arm.LEFT, PARAMS)
+    assert template.length_to_end[refs.k] < PARAMS.min_advance_m
+    assert abs(refs.placing.x + PARAMS.delta_l_m) <= template.spacing_m
+    assert not refs.is_end
+
+
+def test_with_nothing_packed_the_grasp_counts_from_the_end_away_from_the_first_corner():
+    # Perception may order P^O from either end when both lie beside the box; the first end is
+    # the one nearer to p*_1, so a reversed skeleton gives the same grasp.
+    template = spiral_template(BOX, PEF, points=150)
+    skeleton = straight_skeleton(PEF.length_m)
+    forward = reference_points(template, 0, skeleton, Arm.LEFT, PARAMS)
+    backward = reference_points(template, 0, skeleton[::-1], Arm.LEFT, PARAMS)
+    assert backward.grasping.position == pytest.approx(forward.grasping.position)
+    assert np.hypot(forward.grasping.x - BOX.length_m / 2, forward.grasping.y + 0.17) == pytest.approx(
+        template.arclength[forward.k], abs=1e-6)

@@ -1,0 +1,53 @@
+"""A whole packing run on each simulator, with the same tree file: trees/pack.yaml.
+
+A short soft rod (PUF-250, d_O = 30 mm) in the larger box of the paper (314x232x80): the
+template needs one cycle for it, perhaps two (the first cycle always drags the first end in
+at the first crossing; a tail short enough falls in with it). The run must really pack: the
+report's success, at most the planned cycles, e within the tree's tolerance of e* = d_O/2,
+and the engine's true centre line inside the box (the report's ground truth).
+"""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from leobt.catalog import parse_box, parse_object
+from leobt.cli.template import planned_placements
+from leobt.geometry.reference_points import ReferenceParameters
+from leobt.geometry.template import spiral_template
+from leobt.run.session import RunOptions, run_packing
+from leobt.scenario import Scenario
+
+TREE = Path(__file__).resolve().parents[2] / "trees" / "pack.yaml"
+OBJECT, BOX = "PUF-250", "314x232x80"
+E_TOLERANCE = 0.25  # pack.yaml's e_converged tolerance: |e − e*| ≤ 25 % of e*
+MAX_SIM_TIME_S = 60.0  # the run needs ~18 s of simulated time; a stuck run ends here
+
+ENGINES = [
+    "mujoco",
+    pytest.param(
+        "pybullet",
+        marks=pytest.mark.xfail(
+            strict=True,
+            reason="PyBullet's palm is only d_O/2 + 10 mm above the tool point: at the first "
+            "placement it hits the -y wall (the MuJoCo gripper's fingers reach above the rim)",
+        ),
+    ),
+]
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_short_rod_is_packed_into_the_box(engine, tmp_path):
+    pytest.importorskip(f"leobt.backends.{engine}")  # the engine, set up by leobt (MuJoCo reads MUJOCO_GL on import)
+    leo, box = parse_object(OBJECT), parse_box(BOX)
+    result = run_packing(RunOptions(tree=TREE, scenario=Scenario(leo=leo, box=box), backend=engine, out_dir=tmp_path,
+                                    max_sim_time_s=MAX_SIM_TIME_S, progress=False))
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert result.success and report["success"], report["reason"]
+    planned = planned_placements(spiral_template(box, leo), ReferenceParameters())
+    assert 1 <= report["cycles"] <= len(planned)
+    e_star_mm = leo.width_m / 2 * 1e3
+    assert report["e_star_mm"] == pytest.approx(e_star_mm)
+    assert abs(report["e_final_mm"] - e_star_mm) <= E_TOLERANCE * e_star_mm
+    assert report["ground_truth"]["max_outside_box_mm"] == pytest.approx(0.0, abs=1.0)
