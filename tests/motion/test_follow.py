@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import assert_within_limits
+from motion_checks import assert_within_limits
 
 from leobt.catalog import parse_box, parse_object
 from leobt.geometry.template import spiral_template

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import assert_within_limits, finite_differences
+from motion_checks import assert_within_limits, finite_differences
 
 from leobt.motion import MotionError, MotionLimits, Workspace, point_to_point, through_waypoints
 from leobt.motion.pass_through import change_distance, reachable_speed

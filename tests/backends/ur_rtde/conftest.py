@@ -13,13 +13,9 @@ from leobt.backends.ur_rtde.backend import URRTDEBackend
 from leobt.backends.ur_rtde.calibration import load_calibration
 from leobt.backends.ur_rtde.poses import pose4_to_tcp
 from leobt.catalog import parse_box, parse_object
-from leobt.perception.frame import DepthFrame
 from leobt.scenario import Scenario
 
-from ur_test_doubles import FakeCell
-
-EXAMPLE = Path(__file__).resolve().parents[3] / "docs" / "examples" / "calibration.yaml"
-
+from ur_test_doubles import EXAMPLE, FakeCamera, FakeCell
 
 @pytest.fixture
 def scenario() -> Scenario:
@@ -42,20 +38,6 @@ def write_calibration(tmp_path):
         return path
 
     return write
-
-
-class FakeCamera:
-    """Test double of the RealSense: a flat table seen from 1.1 m."""
-
-    def capture(self) -> DepthFrame:
-        K = np.array([[50.0, 0.0, 32.0], [0.0, 50.0, 24.0], [0.0, 0.0, 1.0]])
-        T = np.eye(4)
-        T[:3, :3] = np.diag([1.0, -1.0, -1.0])
-        T[2, 3] = 1.1
-        return DepthFrame(np.full((48, 64), 1.1), K, T)
-
-    def close(self) -> None:
-        """Nothing to close."""
 
 
 @pytest.fixture

@@ -9,7 +9,7 @@ import yaml
 from leobt.arms import Arm
 from leobt.backends.ur_rtde.calibration import CalibrationError, cell_from_scenario, load_calibration
 
-from conftest import EXAMPLE
+from ur_test_doubles import EXAMPLE
 
 
 def test_the_example_file_reads_in_si_units():

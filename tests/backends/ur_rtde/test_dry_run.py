@@ -19,7 +19,7 @@ from leobt.perception.synthetic import Rod, render
 from leobt.tree.builder import build_tree
 from leobt.tree.loader import load_tree
 
-from conftest import FakeCamera
+from ur_test_doubles import FakeCamera
 
 TREES = Path(__file__).resolve().parents[3] / "trees"
 LINE = re.compile(r"^t=(\d+\.\d{3}) (left|right) (servoL \[[-0-9. ]+\] .*|servoStop a=\S+|stopL a=\S+|moveL .*|robotiq SET [A-Z]{3} \d+|io .*|stopScript)$")

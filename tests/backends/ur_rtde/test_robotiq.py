@@ -88,7 +88,7 @@ def test_the_backend_drives_each_arms_robotiq_and_reports_the_grasp(server, scen
     from leobt.backends.ur_rtde.calibration import load_calibration
     from leobt.backends.ur_rtde.poses import pose4_to_tcp
 
-    from conftest import EXAMPLE, FakeCamera
+    from ur_test_doubles import EXAMPLE, FakeCamera
     from ur_test_doubles import FakeCell
 
     fakes_by_arm = {Arm.LEFT: server(object_at=200), Arm.RIGHT: server(object_at=None)}

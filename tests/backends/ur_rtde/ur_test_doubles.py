@@ -10,10 +10,14 @@ from __future__ import annotations
 
 import socket
 import threading
+from pathlib import Path
 
 import numpy as np
 
 from leobt.backends.ur_rtde.interfaces import RobotInterfaces
+from leobt.perception.frame import DepthFrame
+
+EXAMPLE = Path(__file__).resolve().parents[3] / "docs" / "examples" / "calibration.yaml"
 
 
 class FakeAsyncStatus:
@@ -214,3 +218,17 @@ class FakeRobotiqServer:
         self._stopping = True
         self._thread.join(timeout=5.0)
         self._server.close()
+
+
+class FakeCamera:
+    """Test double of the RealSense: a flat table seen from 1.1 m."""
+
+    def capture(self) -> DepthFrame:
+        K = np.array([[50.0, 0.0, 32.0], [0.0, 50.0, 24.0], [0.0, 0.0, 1.0]])
+        T = np.eye(4)
+        T[:3, :3] = np.diag([1.0, -1.0, -1.0])
+        T[2, 3] = 1.1
+        return DepthFrame(np.full((48, 64), 1.1), K, T)
+
+    def close(self) -> None:
+        """Nothing to close."""
