@@ -1,13 +1,19 @@
 """The ordered skeleton P^O from a cloud cut into sections, and the paper's l_O and d_O.
 
 Both skeleton methods (polar rays, geodesic graph) cut the object into ordered sections; here
-each section gives one skeleton point p^O_i (the mean of its points, as the paper has it), an
-inner and an outer boundary point p^in_i, p^out_i (the extremes across the object), and a width.
+each section gives one skeleton point p^O_i, an inner and an outer boundary point p^in_i,
+p^out_i (the extremes across the object), and a width.
 
-- l_O = Σ‖p^O_i − p^O_{i−1}‖ (paper eq. geometry), over the skeleton (its section means
-  smoothed by a few passes of a [1, 2, 1]/4 filter) with its two end points:
-  the section means stop half a section short of each end, so the skeleton is extended along
-  its end tangents to the farthest point of the end sections.
+- p^O_i: the section's mean (as the paper has it) moved across the local tangent onto the top
+  ridge (``section_widths``), then smoothed by a few passes of a [1, 2, 1]/4 filter. The mean
+  leans towards the camera, whose side of the object is seen further down (8 mm on the 98 mm
+  pillow: arcs about the box came out 2 % short), and on the graph's slices of a wide object
+  it wandered sideways by several millimetres (the pillow's straight and S shapes 3–6 % long);
+  the ridge lies above the axis of a rod lying on its support.
+- l_O = Σ‖p^O_i − p^O_{i−1}‖ (paper eq. geometry), over the skeleton with its two end points:
+  the section means stop half a section short of each end, so the skeleton is extended out of
+  each end, along the slope of a quadratic fitted to the centres within a width of it, to the
+  farthest point of the end sections lying within d_O/4 of that line.
 - d_O: per section, twice the distance from the top ridge to the extreme on the side turned to
   the camera (``section_widths``: the far side is hidden), the median over the sections.
 - With ``sampling_correction`` the two end points are pushed out by half a pixel footprint: the
@@ -113,6 +119,24 @@ def section_widths(across: np.ndarray, z: np.ndarray, sections: np.ndarray, coun
     return ridge * facing, 2 * (high - ridge)
 
 
+def _end_direction(centres_xy: np.ndarray) -> np.ndarray:
+    """The unit direction out of the polyline at its first point: the slope there of a least-
+    squares quadratic in arc length (a line for two or three points) through the given centres."""
+    along = -cumulative_length(centres_xy)
+    slope = np.polyfit(along, centres_xy, 1 if len(centres_xy) <= 3 else 2)[-2]
+    return slope / max(float(np.linalg.norm(slope)), 1e-12)
+
+
+def _reach(points_xy: np.ndarray, origin: np.ndarray, direction: np.ndarray, half_band_m: float) -> float:
+    """How far beyond ``origin`` along ``direction`` the points within ``half_band_m`` of the
+    line through it reach (0 if none does): a flat end seen along a tangent tilted by θ reaches
+    r·sin θ farther at its corners than at the axis, so only the points near the axis count."""
+    relative = points_xy - origin
+    along = relative @ direction
+    near = np.abs(relative @ np.array([-direction[1], direction[0]])) <= half_band_m
+    return max(0.0, float(along[near].max())) if near.any() else 0.0
+
+
 def from_sections(
     down: np.ndarray,
     down_section: np.ndarray,
@@ -165,11 +189,21 @@ def from_sections(
     lo, hi = _group_extremes(np.linalg.norm(r_pts[:, :2], axis=1) if radial else across, r_sec, n)
     inner, outer = r_pts[lo], r_pts[hi]
     facing = np.where(np.sum((camera_xy - centres[:, :2]) * normal, axis=1) >= 0, 1.0, -1.0)
-    _, widths = section_widths(across, r_pts[:, 2], r_sec, n, facing)
+    ridge, widths = section_widths(across, r_pts[:, 2], r_sec, n, facing)
+    # The section means lean towards the camera (its side is seen further down); the centre
+    # line lies below the top ridge (see the module's docstring).
+    centres[:, :2] = smooth_polyline(centres[:, :2] + ridge[:, None] * normal, smoothing)
+    width = float(np.median(widths[1:-1] if n > 2 else widths))
+    step = max(float(np.median(np.linalg.norm(np.diff(centres[:, :2], axis=0), axis=1))), 1e-9)
 
+    # The end tangents come from a fit to the centres within about one width of each end
+    # (three at least): the last sections' means wander sideways by a few millimetres, which
+    # tilts the chord over two sections by up to 20° on the 98 mm pillow.
+    count = int(min(n, max(3, np.ceil(width / step) + 1)))
+    head, tail = _end_direction(centres[:count, :2]), _end_direction(centres[::-1][:count, :2])
     half_pixel = r_fp.mean() / 2 if sampling_correction else 0.0
     start, end = centres[0].copy(), centres[-1].copy()
-    start[:2] -= tangent[0] * (max(0.0, float(np.max((centres[0, :2] - head_raw[:, :2]) @ tangent[0]))) + half_pixel)
-    end[:2] += tangent[-1] * (max(0.0, float(np.max((tail_raw[:, :2] - centres[-1, :2]) @ tangent[-1]))) + half_pixel)
+    start[:2] += head * (_reach(head_raw[:, :2], centres[0, :2], head, width / 4) + half_pixel)
+    end[:2] += tail * (_reach(tail_raw[:, :2], centres[-1, :2], tail, width / 4) + half_pixel)
     points = np.vstack([start, centres, end])
     return Skeleton(points=points, inner=inner, outer=outer, widths=widths, method=method)
