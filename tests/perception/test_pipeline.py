@@ -6,7 +6,7 @@ from leobt.catalog import parse_object
 from leobt.geometry.correspondence import cumulative_length
 from leobt.perception import DepthFrame, PerceptionConfig, perceive
 from leobt.perception.graph import arc_length_on
-from leobt.perception.synthetic import straight_centreline
+from leobt.perception.synthetic import arc_centreline, resample, straight_centreline
 
 from .conftest import frame_of
 
@@ -103,3 +103,18 @@ def test_object_cut_by_the_image_border(box):
     line = straight_centreline(leo.length_m, (0.1, -0.3), 0.0, leo.width_m / 2)  # runs past x = 0.66
     result = perceive(frame_of(line, "PEF-558", camera={"height_m": 0.8}), box)
     assert not result.ok and result.reason == "object cut by the image border"
+
+
+def test_wide_pillow_centre_line_lies_on_its_axis(box):
+    """NL-600 (98 mm): the section means lean ~8 mm towards the camera and the graph's slices
+    wander; the skeleton on the top ridge follows the axis, so the arc about the box is not short
+    and the straight pillow not long."""
+    leo = parse_object("NL-600")
+    radius = 0.25 + leo.width_m / 2
+    arc = arc_centreline(leo.length_m, radius, -np.pi / 2 - leo.length_m / radius / 2, leo.width_m / 2)
+    straight = straight_centreline(leo.length_m, (-leo.length_m / 2, -0.19 - leo.width_m / 2), 0.02, leo.width_m / 2)
+    for seed, line in enumerate((arc, straight)):
+        result = perceive(frame_of(line, "NL-600", seed=seed), box)
+        assert result.ok, result.reason
+        assert np.mean(_distance_to_line(result.skeleton[:, :2], resample(line, 0.001)[:, :2])) < 0.003
+        assert abs(result.length_m / leo.length_m - 1) < 0.015
