@@ -94,5 +94,6 @@ def run(args: argparse.Namespace) -> int:
         backend_options=_backend_options(args),
     )
     result = run_packing(options)
-    print(f"outputs in {out}/ (report.json, shape_difference.png, final.png, trace.jsonl)")
+    written = sorted(path.name for path in out.iterdir() if path.is_file())
+    print(f"outputs in {out}/: {', '.join(written)}")
     return result.exit_code

@@ -39,12 +39,12 @@ def plot_final(
     true_centreline: np.ndarray | None = None,
 ) -> None:
     """Top view of the packed box: the observed cloud by height, the template drawn over it."""
-    fig, ax = plt.subplots(figsize=(7, 5.5))
+    fig, ax = plt.subplots(figsize=(7, 6.5))
     clouds = [c for c in (inside_points, outside_points) if len(c)]
     if clouds:
         cloud = np.vstack(clouds)
         shown = ax.scatter(cloud[:, 0] * 1e3, cloud[:, 1] * 1e3, c=cloud[:, 2] * 1e3, s=2, cmap="viridis", alpha=0.6)
-        fig.colorbar(shown, ax=ax, label="height of the observed points (mm)", shrink=0.8, location="left")
+        fig.colorbar(shown, ax=ax, label="height of the observed points (mm)", shrink=0.6, location="bottom", pad=0.12)
     draw_box(ax, template.box)
     draw_template(ax, template, width=1.5)
     if true_centreline is not None:

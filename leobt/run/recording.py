@@ -33,7 +33,7 @@ class FrameRecorder:
 
         valid = np.concatenate([d[np.isfinite(d) & (d > 0)] for _, d in self.frames])
         near, far = np.percentile(valid, [1, 99])
-        fig, ax = plt.subplots(figsize=(6.4, 4.8))
+        fig, ax = plt.subplots(figsize=(4.8, 3.6))
         image = ax.imshow(self.frames[0][1], cmap="magma_r", vmin=near, vmax=far)
         ax.set_axis_off()
         label = ax.set_title(title, fontsize=9)
