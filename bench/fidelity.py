@@ -28,7 +28,7 @@ import math
 import statistics
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -45,6 +45,9 @@ CANTILEVER_M = 0.6
 FOLD_OBJECT = "PEF-600"
 FOLD_BOX = "314x232x80"
 CAMERA_FRAMES = 10
+ARM_BASE_Y_M = 0.10
+"""The fold's arm bases on the box's +y side: a rod laid straight along −y, as the first
+carry lays it, reaches past the −x wall to where the default placement puts the left base."""
 JAW_CLEARANCE = 0.75
 """How far from a wall (in object widths d_O, plus 2 cm) the script puts the object, so the
 open jaws of a parallel gripper across it stay clear of the wall."""
@@ -110,17 +113,46 @@ def _move(backend: Backend, arm: Arm, waypoints: list, what: str) -> None:
 
 
 def _point_at(backend: Backend, s: float) -> tuple[np.ndarray, float]:
-    """The centre-line point at arc length s from the first end, and the gripper yaw there."""
+    """The centre-line point at arc length s from the first end, and the heading of s there."""
     line = backend.true_centreline()
     along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(line, axis=0), axis=1))])
     point = np.array([np.interp(s, along, line[:, axis]) for axis in range(3)])
     k = int(np.clip(np.searchsorted(along, s), 1, len(line) - 1))
-    return point, gripper_yaw(line[k, :2] - line[k - 1, :2])
+    tangent = line[k, :2] - line[k - 1, :2]
+    return point, math.atan2(tangent[1], tangent[0])
 
 
-def _carry(backend: Backend, arm: Arm, s: float, route: list, up: float, what: str, release: bool = True) -> None:
-    """Grasp the object at arc length s, lift it, carry it along ``route`` (x, y, z, θ), lower it."""
-    point, yaw = _point_at(backend, s)
+@dataclass(frozen=True)
+class UPath:
+    """The U the fold lays the object along, by arc length s from its first end: a leg along
+    the box's −y side from the +x end, a half circle round the −x end, a leg back along +y."""
+
+    first_end_x: float
+    centre_x: float
+    radius: float
+
+    @property
+    def turn_start_s(self) -> float:
+        return self.first_end_x - self.centre_x
+
+    @property
+    def turn_end_s(self) -> float:
+        return self.turn_start_s + math.pi * self.radius
+
+    def at(self, s: float) -> tuple[float, float, float]:
+        """(x, y, heading of increasing s) at arc length s."""
+        if s <= self.turn_start_s:
+            return self.first_end_x - s, -self.radius, math.pi
+        if s >= self.turn_end_s:
+            return self.centre_x + s - self.turn_end_s, self.radius, 0.0
+        phi = -math.pi / 2 - (s - self.turn_start_s) / self.radius
+        return self.centre_x + self.radius * math.cos(phi), self.radius * math.sin(phi), phi - math.pi / 2
+
+
+def _grasp(backend: Backend, arm: Arm, s: float, up: float, what: str) -> float:
+    """Approach the object at arc length s from above and close on it; the heading of s there."""
+    point, heading = _point_at(backend, s)
+    yaw = gripper_yaw(np.array([math.cos(heading), math.sin(heading)]))
     here = backend.pose(arm).as_array()
     _move(backend, arm, [[here[0], here[1], up, here[3]], [point[0], point[1], up, yaw],
                          [point[0], point[1], point[2], yaw]], f"{what}: approach")
@@ -128,43 +160,77 @@ def _carry(backend: Backend, arm: Arm, s: float, route: list, up: float, what: s
     _run(backend, arm, f"{what}: close")
     if not backend.holding(arm):
         raise FoldFailed(f"{what}: the {arm.value} gripper closed on nothing")
-    _move(backend, arm, [[point[0], point[1], up, yaw], *route], f"{what}: carry")
-    if release:
-        backend.start_gripper(arm, close=False)
-        _run(backend, arm, f"{what}: open")
-        here = backend.pose(arm).as_array()
-        _move(backend, arm, [[here[0], here[1], up, here[3]]], f"{what}: leave")
+    return heading
+
+
+def _lay(backend: Backend, arm: Arm, s: float, path: UPath, via: list[float], up: float, down: float,
+         what: str, lift: bool = True, before_lowering: Callable[[], None] | None = None) -> None:
+    """Grasp arc length s, carry it (lifted to ``up``, or at the height it was grasped) over the
+    path points ``via`` to its own place on the path, lower it there and keep holding; the yaw
+    turns the object's tangent with the path. A part already in the box is not lifted: that
+    would lever the rest of a stiff rod, lying over a wall, into the wall."""
+    heading = _grasp(backend, arm, s, up, what)
+    yaw0 = backend.pose(arm).theta
+    targets = [path.at(v) for v in (*via, s)]
+    turns = np.unwrap([heading, *(t[2] for t in targets)]) - heading
+    here = backend.pose(arm).as_array()
+    height = up if lift else here[2]
+    route = [[here[0], here[1], height, yaw0]]
+    route += [[x, y, height, yaw0 + turn] for (x, y, _), turn in zip(targets, turns[1:])]
+    _move(backend, arm, route, f"{what}: carry")
+    if before_lowering is not None:
+        before_lowering()
+    here = backend.pose(arm).as_array()
+    _move(backend, arm, [[here[0], here[1], down, here[3]]], f"{what}: lower")
+
+
+def _release(backend: Backend, arm: Arm, up: float, what: str) -> None:
+    backend.start_gripper(arm, close=False)
+    _run(backend, arm, f"{what}: open")
+    here = backend.pose(arm).as_array()
+    _move(backend, arm, [[here[0], here[1], up, here[3]]], f"{what}: leave")
 
 
 def scripted_fold(backend: Backend, scenario: Scenario) -> FoldReport:
-    """A U-fold into the box along its −y wall, round its −x end and back along its +y wall."""
+    """A U-fold into the box along its −y wall, round its −x end and back along its +y wall.
+
+    The arms take turns, one holding the object where it was laid while the other lays the
+    next part at its own arc length along the U (so no part is pushed along the rod): the
+    first end into the +x, −y corner, the start of the turn, the end of the turn (carried
+    round the −x end), the far end along +y; then one gripper presses the turn, the other
+    still holds the far end, and the rod settles for a second.
+    """
     box, radius = scenario.box, scenario.leo.width_m / 2
     margin = JAW_CLEARANCE * scenario.leo.width_m + 0.02
-    hl, low, high = box.length_m / 2, -box.width_m / 2 + margin, box.width_m / 2 - margin
+    hl = box.length_m / 2
+    bend = box.width_m / 2 - margin - 0.01  # the legs 1 cm farther from the walls than a grasp needs
+    path = UPath(first_end_x=hl - 0.01, centre_x=-hl + radius + 0.01 + bend, radius=bend)
     up, down = box.height_m + 0.08, radius + 0.004
+    length = scenario.leo.length_m
     started, t0, problem = time.perf_counter(), backend.time(), ""
     try:
-        # The first end into the box's +x, −y corner, held 60 mm from the end.
-        end_x = hl - radius - 0.01 - 0.06
-        _carry(backend, Arm.RIGHT, 0.06, [[end_x, low, up, 0.0], [end_x, low, down, 0.0]], up, "first end")
-        # The next part along the −y wall, held there.
-        _carry(backend, Arm.LEFT, 0.30, [[-hl + margin, low, up, 0.0], [-hl + margin, low, down, 0.0]], up, "along −y",
-               release=False)
-        # Fix: the right gripper, closed on nothing, presses the rod in the box's middle.
-        backend.start_gripper(Arm.RIGHT, close=True)
-        _run(backend, Arm.RIGHT, "presser closes")
-        _move(backend, Arm.RIGHT, [[0.0, low, up, 0.0], [0.0, low, 2 * radius, 0.0]], "press")
-        backend.start_gripper(Arm.LEFT, close=False)
-        _run(backend, Arm.LEFT, "release along −y")
-        here = backend.pose(Arm.LEFT).as_array()
-        _move(backend, Arm.LEFT, [[here[0], here[1], up, here[3]]], "leave −y")
-        # The rest round the −x end and along the +y wall.
-        length = scenario.leo.length_m
-        _carry(backend, Arm.LEFT, length - 0.05,
-               [[-hl + margin, 0.0, up, math.pi / 2], [-hl + 2 * margin, high, up, 0.0], [0.02, high, up, 0.0],
-                [0.02, high, down, 0.0]], up, "round the −x end")
-        here = backend.pose(Arm.RIGHT).as_array()
-        _move(backend, Arm.RIGHT, [[here[0], here[1], up, here[3]]], "presser leaves")
+        _lay(backend, Arm.RIGHT, 0.06, path, [], up, down, "first end")
+        _lay(backend, Arm.LEFT, path.turn_start_s, path, [], up, down, "turn start", lift=False)
+        _release(backend, Arm.RIGHT, up, "first end")
+        middle = 0.03  # beside the first end: a hold farther along is dragged by the turn
+        _lay(backend, Arm.RIGHT, middle, path, [], up, down, "−y leg", lift=False)
+        _release(backend, Arm.LEFT, up, "turn start")
+        _lay(backend, Arm.LEFT, path.turn_end_s, path, [(path.turn_start_s + path.turn_end_s) / 2], up, down,
+             "round the −x end")
+        _release(backend, Arm.RIGHT, up, "−y leg")
+        # The far end, grasped where the turn's hold left it (tilted up), is lowered only once
+        # that hold is released, so the +y leg is not bent against it.
+        _lay(backend, Arm.RIGHT, length - 0.06, path, [], up, down, "far end",
+             before_lowering=lambda: _release(backend, Arm.LEFT, up, "turn end"))
+        # Fix: the left gripper, closed on nothing, presses the turn while the right one holds
+        # the far end: released, a PEF U this tight (bent to ~70 mm radius, a moment of ~1.5 N·m
+        # against its 0.1 N weight) springs up out of the box, so the fold ends held, as the
+        # paper's cycle does until its next grasp.
+        apex_x, apex_y, _ = path.at((path.turn_start_s + path.turn_end_s) / 2)
+        backend.start_gripper(Arm.LEFT, close=True)
+        _run(backend, Arm.LEFT, "presser closes")
+        _move(backend, Arm.LEFT, [[apex_x, apex_y, up, 0.0], [apex_x, apex_y, 2 * radius, 0.0]],
+              "press the turn")
         for _ in range(round(1.0 / backend.control_period_s)):
             backend.step()
     except FoldFailed as failure:
@@ -177,7 +243,12 @@ def scripted_fold(backend: Backend, scenario: Scenario) -> FoldReport:
 
 
 def fold_scenario(model: str, arms: str = "floating") -> Scenario:
-    return Scenario(leo=parse_object(FOLD_OBJECT), box=parse_box(FOLD_BOX), object_model=model, arm_model=arms)
+    """The fold's cell: the arms stand at the box's ends on its +y side, clear of the object,
+    which starts along the −y side and is swung into the box as a whole by the first carry."""
+    leo, box = parse_object(FOLD_OBJECT), parse_box(FOLD_BOX)
+    default = Scenario(leo=leo, box=box)
+    placed = tuple(replace(spec, base_m=(spec.base_m[0], ARM_BASE_Y_M, spec.base_m[2])) for spec in default.arm_specs())
+    return Scenario(leo=leo, box=box, object_model=model, arm_model=arms, arms=placed)
 
 
 def camera_ms(engine: Engine) -> float:
