@@ -107,7 +107,10 @@ class PyBulletBackend:
             p.resetSimulation(p.RESET_USE_DEFORMABLE_WORLD, physicsClientId=c)
         p.setGravity(0.0, 0.0, -9.81, physicsClientId=c)
         p.setTimeStep(self.dt, physicsClientId=c)
-        p.setPhysicsEngineParameter(numSolverIterations=self.options.solver_iterations, physicsClientId=c)
+        # Pyramid friction and unsorted contact pairs: measured faster (bench/fidelity.py), and
+        # the fold's penetration and outcome no worse (docs/simulation.md).
+        p.setPhysicsEngineParameter(numSolverIterations=self.options.solver_iterations, enableConeFriction=0,
+                                    deterministicOverlappingPairs=0, physicsClientId=c)
         self.table = build_table(c, scenario, self.options.friction, visible=gui)
         self.walls, self.wall_bodies = build_walls(c, scenario, self.options.friction)
         self.guard_limits = guards.GuardLimits()
