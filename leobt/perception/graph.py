@@ -17,6 +17,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 from scipy.spatial import cKDTree
 
+from leobt.perception.cells import Cells
 from leobt.perception.config import PerceptionConfig
 from leobt.geometry.correspondence import cumulative_length
 from leobt.perception.filtering import gaps_between, voxel_downsample
@@ -100,16 +101,16 @@ def centre_line_sections(down: np.ndarray, config: PerceptionConfig) -> np.ndarr
     xy, cells_xy = xy_all[reached], cells[cell_first >= 0, :2]
     # The first slices are about one object width long (top-view area over length), so that
     # their means already lie near the centre line even where the object bends.
-    area = len(np.unique(np.floor(xy / config.voxel_m).astype(np.int64), axis=0)) * config.voxel_m**2
+    area = len(Cells.of(xy, config.voxel_m)) * config.voxel_m**2
     width = area / max((first.max() + 1) * config.graph_step_m, config.graph_step_m)
     coarse = max(1, int(round(width / config.graph_step_m)))
     sections, slice_m = first // coarse, coarse * config.graph_step_m
-    for _ in range(config.graph_refinements + 1):
+    for refinement in range(config.graph_refinements + 1):
         centres = smooth_polyline(_section_means(cells_xy, sections), config.skeleton_smoothing)
         trim = int(np.ceil(width / 2 / slice_m))
         if len(centres) - 2 * trim >= 2:
             centres = centres[trim : len(centres) - trim]
-        if len(centres) < 2:
+        if len(centres) < 2 or refinement == config.graph_refinements:
             break
         along = arc_length_on(cells_xy, centres)
         sections, slice_m = np.floor((along - along.min()) / config.graph_step_m).astype(int), config.graph_step_m

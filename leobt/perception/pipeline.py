@@ -19,6 +19,7 @@ from scipy.spatial import cKDTree
 
 from leobt.catalog import Box
 from leobt.geometry.correspondence import cumulative_length
+from leobt.perception.cells import Cells
 from leobt.perception.cloud import extract
 from leobt.perception.config import PerceptionConfig
 from leobt.perception.filtering import object_mask, voxel_downsample, weighted_smooth
@@ -139,5 +140,4 @@ def _inside_area(down_inside: np.ndarray, voxel_m: float) -> float:
     """The top-view area (m²) of the packed part, from the occupied cells of the voxel grid."""
     if len(down_inside) == 0:
         return 0.0
-    cells = np.unique(np.floor(down_inside[:, :2] / voxel_m).astype(np.int64), axis=0)
-    return len(cells) * voxel_m**2
+    return len(Cells.of(down_inside[:, :2], voxel_m)) * voxel_m**2
