@@ -6,7 +6,8 @@ Same semantics as the PyBullet backend, on another engine:
   by force-limited drives (leobt.backends.mujoco.gripper); with ``arm_model: ur3`` the UR3
   links follow it through the shared closed-form inverse kinematics.
 - Close: the fingers move together; when they reach the object's width with part of the object
-  between them, the enclosed segments are welded to the gripper (a grasp). Closing on nothing
+  between them, the enclosed segments are welded to the gripper's jaw, which turns about the
+  jaws' closing axis against the pads' torsional friction (a pinch grasp). Closing on nothing
   closes the fingers fully (holding() false). Open: the welds go, the fingers part until fully
   open or until a finger touches a wall, the table or the other gripper (a force-limited
   gripper stops there; the release succeeds if the fingers parted wider than the object).
@@ -36,6 +37,7 @@ from leobt.backends.mujoco.mjcf import (
     finger_geom,
     grasp_weld,
     gripper_body,
+    jaw_joint,
     scene_xml,
 )
 from leobt.backends.mujoco.options import MuJoCoOptions, options_from_mapping
@@ -128,6 +130,7 @@ class MuJoCoBackend:
             for arm in Arm
         }
         self._obstacles = {int(self.model.geom(name).id): name.replace("_", " ") for name in OBSTACLE_GEOMS}
+        self._stiffen_jaw_friction()
         self._welds = {arm: [int(self.model.equality(grasp_weld(arm, k)).id) for k in range(self.rod.segments)] for arm in Arm}
         self._walls = guards.box_walls(scenario.box, scenario.wall_thickness_m)
         self._guard_limits = guards.GuardLimits()
@@ -373,7 +376,7 @@ class MuJoCoBackend:
         return enclosed_segments(jaws, self.pose(arm), self._chain.nodes(self.data))
 
     def _weld(self, arm: Arm, k: int) -> None:
-        """Switch on the weld of segment k to the gripper, at their present relative pose."""
+        """Switch on the weld of segment k to the gripper's jaw, at their present relative pose."""
         weld = self._welds[arm][k]
         gripper = self.model.eq_obj1id[weld]
         segment = self.model.eq_obj2id[weld]
@@ -384,6 +387,17 @@ class MuJoCoBackend:
         self.model.eq_data[weld, 3:6] = rotation.T @ (self.data.xpos[segment] - self.data.xpos[gripper])
         self.model.eq_data[weld, 6:10] = relative
         self.data.eq_active[weld] = 1
+
+    def _stiffen_jaw_friction(self) -> None:
+        """Scale the jaw hinges' dry friction by the held rod's inertia, not the bare jaw's.
+
+        MuJoCo softens a dof's friction by that dof's inverse inertia, computed once at compile
+        time, here for the few-gram jaw alone (~7e4 /kg·m²): the grip would then slip at
+        any moment. A grasp turns the whole rod about the jaw axis, at most m·L²/3 about an end.
+        """
+        rod_inertia = self.rod.segment_mass_kg * self.rod.segments * self.scenario.leo.length_m**2 / 3
+        for arm in Arm:
+            self.model.dof_invweight0[self.model.joint(jaw_joint(arm)).dofadr[0]] = 1.0 / rod_inertia
 
     def _release(self, arm: Arm) -> None:
         for k in self._arms[arm].held:

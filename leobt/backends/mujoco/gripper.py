@@ -8,7 +8,8 @@ the table stays clear of the table), are max(30 mm, d_O/2) long along the tool's
 that the palm (wider than the open jaws) stays 10 mm above the rim while the jaws hold the
 object on the box's floor next to a wall, as a packing gripper's fingers must (with the
 shorter d_O/2 + 10 mm the palm hit the wall at the first placement). They close to the object's width when it lies between them,
-fully on nothing, in 0.25 s.
+fully on nothing, in 0.25 s. What they close on they hold by a pinch: a hinge about the
+closing axis with the pads' torsional friction (leobt.backends.mujoco.mjcf, docs/mujoco.md).
 
 The drive: the gripper is a 0.4 kg body on joints x, y, z, θ (gravity compensated, like an arm
 holding its tool), each driven towards the trajectory by a PD actuator with the trajectory's
@@ -34,6 +35,14 @@ GRIPPER_MASS_KG = 0.4
 GRIPPER_INERTIA_KGM2 = 5e-4
 DRIVE_FORCE_N = 60.0
 DRIVE_TORQUE_NM = 5.0
+JAW_MASS_KG = 0.001
+JAW_INERTIA_KGM2 = 1e-7
+JAW_ARMATURE_KGM2 = 1e-6
+"""The jaw body that carries a grasp's weld on its pinch hinge: light (the rod's segment is
+~1 g), with a little armature so the hinge is not singular while it holds nothing."""
+JAW_FRICTION_SOLIMP = (0.9999, 0.9999, 0.001)
+"""The stiffest dry friction MuJoCo allows on the jaw's hinge: below the friction torque it
+creeps at τ·R, R = (1 − 0.9999)/0.9999 over the held rod's inertia (the backend sets it)."""
 DRIVE_FREQUENCY_RAD_S = 100.0
 """The drive's natural frequency: stiff enough to follow within ~0.1 mm, soft enough for the step."""
 

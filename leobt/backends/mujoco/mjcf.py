@@ -13,8 +13,12 @@ What the model holds, all in the box frame (table top z = 0):
 - with ``arm_model: ur3``, the UR3 links as mocap capsules (leobt.backends.mujoco.ur3);
 - each gripper as a body on x, y, z and yaw joints with force-limited PD drives (see
   leobt.backends.mujoco.gripper; its frame is the tool's: x along the jaws, jaws across y, TCP at
-  the origin), a palm and two finger geoms, and an inactive weld to every segment, switched on
-  for the segments the jaws close on;
+  the origin), a palm and two finger geoms, and a light jaw body on a hinge about the jaws'
+  closing axis (the tool's y through the TCP) with the pads' torsional friction as the hinge's
+  ``frictionloss``, and an inactive weld from the jaw to every segment, switched on for the
+  segments the jaws close on: a pinch grasp, which holds the rod's position, yaw and twist
+  but lets it turn in the jaws about the closing axis under a moment above that friction
+  (docs/mujoco.md, "The grasp");
 - the top-view camera with the scenario's intrinsics (OpenCV frame rotated to MuJoCo's, which
   looks along −z with y up) and an offscreen buffer of the image's size.
 """
@@ -31,6 +35,10 @@ from leobt.backends.mujoco import ur3
 from leobt.backends.mujoco.gripper import (
     GRIPPER_INERTIA_KGM2,
     GRIPPER_MASS_KG,
+    JAW_ARMATURE_KGM2,
+    JAW_FRICTION_SOLIMP,
+    JAW_INERTIA_KGM2,
+    JAW_MASS_KG,
     LINEAR_DRIVE,
     YAW_DRIVE,
     GripperGeometry,
@@ -72,6 +80,14 @@ def drive_joint(arm: Arm, axis: str) -> str:
 
 def finger_geom(arm: Arm, side: int) -> str:
     return f"{arm.value}_finger_{'-y' if side < 0 else '+y'}"
+
+
+def jaw_body(arm: Arm) -> str:
+    return f"{arm.value}_jaw"
+
+
+def jaw_joint(arm: Arm) -> str:
+    return f"{arm.value}_jaw_pitch"
 
 
 def grasp_weld(arm: Arm, k: int) -> str:
@@ -155,7 +171,12 @@ def add_rod_chain(
 
 
 def _gripper(
-    worldbody: ET.Element, arm: Arm, geometry: GripperGeometry, contact: dict[str, str], coupling_m: float
+    worldbody: ET.Element,
+    arm: Arm,
+    geometry: GripperGeometry,
+    contact: dict[str, str],
+    coupling_m: float,
+    options: MuJoCoOptions,
 ) -> None:
     body = _sub(worldbody, "body", name=gripper_body(arm), gravcomp="1")
     for axis in DRIVE_AXES:
@@ -163,6 +184,11 @@ def _gripper(
         _sub(body, "joint", name=drive_joint(arm, axis), type_="hinge" if axis == "yaw" else "slide", axis=direction,
              limited="false")
     _sub(body, "inertial", pos="0 0 0", mass=_f(GRIPPER_MASS_KG), diaginertia=_f(*[GRIPPER_INERTIA_KGM2] * 3))
+    jaw = _sub(body, "body", name=jaw_body(arm), gravcomp="1")
+    _sub(jaw, "joint", name=jaw_joint(arm), type_="hinge", axis="0 1 0", limited="false",
+         frictionloss=_f(options.grasp_friction_torque_nm), armature=_f(JAW_ARMATURE_KGM2),
+         solimpfriction=_f(*JAW_FRICTION_SOLIMP))
+    _sub(jaw, "inertial", pos="0 0 0", mass=_f(JAW_MASS_KG), diaginertia=_f(*[JAW_INERTIA_KGM2] * 3))
     half_height = (geometry.reach_above_m + geometry.reach_below_m) / 2
     centre_z = (geometry.reach_above_m - geometry.reach_below_m) / 2
     colour = "0.2 0.3 0.8 1" if arm is Arm.LEFT else "0.8 0.2 0.2 1"
@@ -216,7 +242,7 @@ def scene_xml(scenario: Scenario, options: MuJoCoOptions, rod: RodDiscretization
     _sub(world, "camera", **camera_attributes(scenario.camera))
     add_rod_chain(world, rod, options, contact)
     for arm in Arm:
-        _gripper(world, arm, gripper, contact, coupling_m=ur3.COUPLING_M if scenario.arm_model == "ur3" else 0.0)
+        _gripper(world, arm, gripper, contact, ur3.COUPLING_M if scenario.arm_model == "ur3" else 0.0, options)
     if scenario.arm_model == "ur3":
         ur3.add_arm_bodies(world, scenario, gripper, obstacle)
     actuators = _sub(root, "actuator")
@@ -233,7 +259,7 @@ def scene_xml(scenario: Scenario, options: MuJoCoOptions, rod: RodDiscretization
     equality = _sub(root, "equality")
     for arm in Arm:
         for k in range(rod.segments):
-            _sub(equality, "weld", name=grasp_weld(arm, k), body1=gripper_body(arm), body2=rod_body(k),
+            _sub(equality, "weld", name=grasp_weld(arm, k), body1=jaw_body(arm), body2=rod_body(k),
                  active="false", solref=_f(*options.weld_solref))
     ET.indent(root)
     return ET.tostring(root, encoding="unicode")

@@ -26,7 +26,12 @@ class MuJoCoOptions:
     ``damping_time_s`` τ gives each rod joint a damping τ·k; ``linear_damping`` c (1/s) drags
     every segment with −c·m·v, as PyBullet's option of that name: air and the foam's internal
     friction, which keep a light rod's free end from whipping and limit its free fall to ~1 m/s;
-    ``gripper_stroke_s`` is how long the fingers take from fully open to closed.
+    ``gripper_stroke_s`` is how long the fingers take from fully open to closed;
+    ``grasp_friction_torque_nm`` is the moment above which a held rod turns in the jaws about
+    their closing axis: the torsional friction of the two pads, 2·μ·N·(2/3)·a ≈ 0.027 N·m for
+    μ 0.8, a 5 N squeeze (gentle on foam) and 5 mm contact patches; a rod's own weight over a
+    lever (PEF-400 held at 20 %: ~9 mN·m) does not turn it, its bending moments (E·I/R ≈ 1 N·m
+    for PEF bent to R 0.1 m over a rim) do.
     """
 
     dt: float = 1.0 / 300
@@ -39,6 +44,7 @@ class MuJoCoOptions:
     contact_solimp: tuple[float, float, float] = (0.99, 0.999, 0.001)
     friction: float = 0.8
     weld_solref: tuple[float, float] = (0.001, 1.0)
+    grasp_friction_torque_nm: float = 0.03
     gripper_stroke_s: float = 0.25
     solver_iterations: int = 50
     rgb: bool = False
@@ -48,8 +54,10 @@ class MuJoCoOptions:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise MuJoCoOptionError(f"mujoco option {name!r} must be positive, got {value!r}")
-        if not (math.isfinite(self.linear_damping) and self.linear_damping >= 0):
-            raise MuJoCoOptionError(f"mujoco option 'linear_damping' must be >= 0, got {self.linear_damping!r}")
+        for name in ("linear_damping", "grasp_friction_torque_nm"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise MuJoCoOptionError(f"mujoco option {name!r} must be >= 0, got {value!r}")
         if self.integrator not in INTEGRATORS:
             raise MuJoCoOptionError(
                 f"mujoco option 'integrator' is {self.integrator!r}; accepted: {', '.join(INTEGRATORS)}"
