@@ -66,10 +66,12 @@ def _progress(done: int, total: int, started: float, last: dict[str, Any]) -> No
     elapsed = time.perf_counter() - started
     eta = elapsed / done * (total - done) if done else float("nan")
     verdict = "ok" if last.get("success") else "FAILED"
-    sys.stderr.write(
-        f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total}  {elapsed:6.0f} s elapsed, "
-        f"~{eta:4.0f} s left  last: {last.get('object')} {last.get('box')} seed {last.get('seed')} {verdict}   "
+    line = (
+        f"[{'#' * filled}{'.' * (width - filled)}] {done}/{total}  {elapsed:6.0f} s elapsed, "
+        f"~{eta:4.0f} s left  last: {last.get('object')} {last.get('box')} seed {last.get('seed')} {verdict}"
     )
+    # redrawn in place on a terminal; one line per finished run in a log
+    sys.stderr.write(f"\r{line}   " if sys.stderr.isatty() else line + "\n")
     sys.stderr.flush()
 
 
@@ -90,7 +92,8 @@ def run_matrix(
         for future in as_completed(futures):
             reports.append(future.result())
             _progress(len(reports), len(jobs), started, reports[-1])
-    sys.stderr.write("\n")
+    if sys.stderr.isatty():
+        sys.stderr.write("\n")
     rows = [summarise(o, b, [r for r in reports if _key(r) == (parse_object(o).name, parse_box(b).name)])
             for o in objects for b in boxes if fits(o, b)]
     return {

@@ -128,7 +128,7 @@ def collect_outcome(record: RunRecord, backend: Backend, root: py_trees.behaviou
     tree_success = record.root_status == Status.SUCCESS and not record.stop_reason
     reason = record.stop_reason or ("" if tree_success else _failure_reason(root))
     fault = backend.fault()
-    if fault is not None and not reason.startswith("backend fault"):
+    if fault is not None and fault.message not in reason:
         reason = f"{reason} (backend fault: {fault})" if reason else f"backend fault: {fault}"
     report: dict[str, Any] = {
         "success": tree_success,
