@@ -136,7 +136,12 @@ def _near_candidates(shape: tuple[int, int], stride: int, in_slab) -> tuple[np.n
     grid_rows, grid_cols = np.meshgrid(np.arange(0, h, stride), np.arange(0, w, stride), indexing="ij")
     hits = in_slab(grid_rows.ravel(), grid_cols.ravel())[1].reshape(grid_rows.shape)
     near = binary_dilation(hits, structure=np.ones((3, 3), dtype=bool))
-    return np.nonzero(np.repeat(np.repeat(near, stride, axis=0), stride, axis=1)[:h, :w])
+    # Rows of tiles, then each tile's columns: raster order without a full-resolution mask.
+    rows, tile_cols = np.nonzero(np.repeat(near, stride, axis=0)[:h])
+    cols = (tile_cols[:, None] * stride + np.arange(stride)).ravel()
+    rows = np.repeat(rows, stride)
+    inside = cols < w
+    return rows[inside], cols[inside]
 
 
 def _supported(depth: np.ndarray, keep: np.ndarray, rows: np.ndarray, cols: np.ndarray, jump_m: float, least: int) -> np.ndarray:

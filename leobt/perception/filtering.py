@@ -29,12 +29,14 @@ def weighted_smooth(points: np.ndarray, radius_m: float, sigma_m: float) -> np.n
     """Each point replaced by the Gaussian-weighted mean of the points within ``radius_m``
     (itself included): the weighted filter that removes depth noise. The pairs come from one
     KD-tree query: half the time of a query of the 8 nearest on the bench's frames)."""
-    pairs = cKDTree(points).query_pairs(radius_m, output_type="ndarray")
-    weight = np.exp(-0.5 * (np.linalg.norm(points[pairs[:, 0]] - points[pairs[:, 1]], axis=1) / sigma_m) ** 2)
-    a, b = np.concatenate([pairs[:, 0], pairs[:, 1]]), np.concatenate([pairs[:, 1], pairs[:, 0]])
-    weight = np.concatenate([weight, weight])
-    total = 1.0 + np.bincount(a, weight, minlength=len(points))
-    sums = np.column_stack([points[:, k] + np.bincount(a, weight * points[b, k], minlength=len(points)) for k in range(3)])
+    a, b = cKDTree(points).query_pairs(radius_m, output_type="ndarray").T
+    offset = points[a] - points[b]
+    weight = np.exp(np.einsum("ij,ij->i", offset, offset) * (-0.5 / sigma_m**2))
+    n = len(points)
+    total = 1.0 + np.bincount(a, weight, n) + np.bincount(b, weight, n)
+    sums = points.copy()
+    for k in range(3):  # each pair adds b to a's sum and a to b's
+        sums[:, k] += np.bincount(a, weight * points[b, k], n) + np.bincount(b, weight * points[a, k], n)
     return sums / total[:, None]
 
 
@@ -49,6 +51,8 @@ def components(points_xy: np.ndarray, radius_m: float) -> np.ndarray:
 
 def gaps_between(points: np.ndarray, labels: np.ndarray, kept: list[int]) -> list[tuple[float, int, int]]:
     """(distance, i, j) of the closest pair of points between every two of the ``kept`` labels."""
+    if len(kept) < 2:
+        return []
     trees = {label: (np.nonzero(labels == label)[0], cKDTree(points[labels == label])) for label in kept}
     gaps = []
     for n, first in enumerate(kept):
