@@ -1,0 +1,37 @@
+"""``leobt bench``'s matrix on the scripted cell: worker processes, refusals, tables beside the paper's."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from scripted_backend import ScriptedBackend
+from test_behaviors import frames
+from test_session import NO_TRUTH
+
+from leobt.backends import registry
+from leobt.bench.matrix import run_matrix, write_results
+
+
+def scripted_cell(scenario, gui=False):
+    """A scripted cell that shows the three synthetic frames of a packing in turn."""
+    return ScriptedBackend(scenario, frames=frames(scenario), capabilities=NO_TRUTH)
+
+
+def test_matrix_runs_seeds_in_workers_refuses_over_capacity_and_writes_tables(tmp_path, monkeypatch):
+    monkeypatch.setitem(registry.BUILTIN_BACKENDS, "scripted", f"{__name__}:scripted_cell")
+    monkeypatch.setitem(registry.BUILTIN_CAPABILITIES, "scripted", NO_TRUTH)
+    trees = Path(__file__).resolve().parents[2] / "trees"
+    result = run_matrix(["PEF-972", "NL-600"], ["270x207x80"], seeds=2, workers=2, out_dir=tmp_path,
+                        tree=trees / "pack.yaml", backend="scripted", max_sim_time_s=300)
+    assert result["refused"] == [{"object": "NL-600", "box": "270x207x80"}]  # 600 mm > 579 mm capacity
+    (row,) = result["rows"]
+    assert (row["object"], row["runs"], row["successes"]) == ("PEF-972", 2, 2)
+    assert sorted(r["seed"] for r in result["runs"]) == [0, 1]
+    assert row["length_pct"][0] == pytest.approx(100, abs=2)
+    write_results(result, tmp_path, "leobt bench --objects PEF-972 NL-600")
+    table = (tmp_path / "bench.md").read_text()
+    assert "| PEF-972 | 270x207x80 | 2/2 |" in table and "98.80 ± 0.81" in table  # the paper's length figure beside ours
+    assert "NL-600 in 270x207x80" in table
+    assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["successes"] == 2
+    assert all((tmp_path / "runs" / f"PEF-972_270x207x80_seed{seed}" / "report.json").is_file() for seed in (0, 1))
