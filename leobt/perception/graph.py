@@ -13,7 +13,7 @@ first centre line, each point taking the arc length of its projection on it.
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import coo_matrix
+from scipy.sparse import coo_matrix, csr_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 from scipy.spatial import cKDTree
 
@@ -24,35 +24,43 @@ from leobt.perception.filtering import gaps_between, voxel_downsample
 from leobt.perception.skeleton import smooth_polyline
 
 
-def neighbour_graph(points: np.ndarray, radius_m: float, max_gap_m: float) -> coo_matrix:
-    """Symmetric weighted graph of neighbours, with bridges of at most ``max_gap_m`` between pieces."""
-    pairs = cKDTree(points).query_pairs(radius_m, output_type="ndarray")
-    rows, cols = list(pairs[:, 0]), list(pairs[:, 1])
-    n = len(points)
-    count, labels = connected_components(coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n)), directed=False)
+def neighbour_graph(points: np.ndarray, radius_m: float, max_gap_m: float) -> csr_matrix:
+    """Weighted graph of neighbours, with bridges of at most ``max_gap_m`` between pieces; both
+    directions of every edge stored, so that searches need not symmetrise it."""
+    rows, cols = cKDTree(points).query_pairs(radius_m, output_type="ndarray").T
+    graph = _symmetric(points, rows, cols)
+    count, labels = connected_components(graph, directed=False)
     if count > 1:
+        bridges = []
         for distance, i, j in sorted(gaps_between(points, labels, list(range(count)))):
             if distance <= max_gap_m and labels[i] != labels[j]:
-                rows.append(i)
-                cols.append(j)
+                bridges.append((i, j))
                 labels[labels == labels[j]] = labels[i]
-    rows, cols = np.asarray(rows, dtype=int), np.asarray(cols, dtype=int)
+        if bridges:
+            extra = np.array(bridges, dtype=int)
+            graph = _symmetric(points, np.concatenate([rows, extra[:, 0]]), np.concatenate([cols, extra[:, 1]]))
+    return graph
+
+
+def _symmetric(points: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> csr_matrix:
+    """The graph with an edge both ways between each pair (rows[k], cols[k]), weighted by length."""
     weight = np.linalg.norm(points[rows] - points[cols], axis=1) + 1e-9
-    return coo_matrix((weight, (rows, cols)), shape=(n, n))
+    n = len(points)
+    return coo_matrix((np.concatenate([weight, weight]), (np.concatenate([rows, cols]), np.concatenate([cols, rows]))), shape=(n, n)).tocsr()
 
 
 def geodesic_sections(xy: np.ndarray, config: PerceptionConfig, step_m: float) -> np.ndarray:
     """Section index of each top-view cell centre (−1 where not reached from the main piece)."""
-    graph = neighbour_graph(xy, max(config.cluster_radius_m, 2 * config.graph_cell_m), config.max_gap_m).tocsr()
-    start = dijkstra(graph, directed=False, indices=0)
+    graph = neighbour_graph(xy, max(config.cluster_radius_m, 2 * config.graph_cell_m), config.max_gap_m)
+    start = dijkstra(graph, indices=0)
     reached = np.isfinite(start)
     if np.count_nonzero(reached) < 0.5 * len(xy):  # point 0 sat on a stray piece
         labels = connected_components(graph, directed=False)[1]
         seed = int(np.nonzero(labels == np.argmax(np.bincount(labels)))[0][0])
-        start = dijkstra(graph, directed=False, indices=seed)
+        start = dijkstra(graph, indices=seed)
         reached = np.isfinite(start)
     end = int(np.argmax(np.where(reached, start, -1)))
-    along = dijkstra(graph, directed=False, indices=end)
+    along = dijkstra(graph, indices=end)
     return np.where(np.isfinite(along), np.floor(np.nan_to_num(along, posinf=0) / step_m), -1).astype(int)
 
 
