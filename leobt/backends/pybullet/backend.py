@@ -41,6 +41,9 @@ from leobt.scenario import Scenario, with_seed
 START_TOLERANCE_M = 0.005
 """How far a trajectory may start from where the arm is commanded to be."""
 
+RELEASE_MARGIN_M = 0.004
+"""Fingers stopped while opening have released the object if they parted this much wider than it."""
+
 COLORS = {Arm.LEFT: (0.85, 0.2, 0.2, 1), Arm.RIGHT: (0.2, 0.3, 0.85, 1)}
 
 
@@ -56,6 +59,7 @@ class _ArmState:
     reports: bool = False  # the running trajectory's end decides the status (not after a halt)
     gripper_action: str | None = None  # "close" or "open"
     gripper_start_s: float = 0.0
+    fingers_stopped: bool = False  # the opening fingers stopped on an obstacle
 
 
 @dataclass(frozen=True)
@@ -114,9 +118,10 @@ class PyBulletBackend:
         self.table = build_table(c, scenario, self.options.friction, visible=gui)
         self.walls, self.wall_bodies = build_walls(c, scenario, self.options.friction)
         self.guard_limits = guards.GuardLimits()
-        self.geometry = GripperGeometry.for_width(scenario.leo.width_m)
+        self.geometry = GripperGeometry.for_width(scenario.leo.width_m, scenario.box.height_m)
         self._arms = {
-            spec.arm: _ArmState(Gripper(c, self.geometry, spec.home, COLORS[spec.arm]), spec.home.as_array())
+            spec.arm: _ArmState(Gripper(c, self.geometry, spec.home, COLORS[spec.arm], self.options.grasp_friction_torque_nm),
+                                spec.home.as_array())
             for spec in scenario.arm_specs()
         }
         self._ur3: dict[Arm, UR3Arm] = {}
@@ -128,6 +133,12 @@ class PyBulletBackend:
                     for finger in (-1, 0, 1):
                         p.setCollisionFilterPair(self._ur3[spec.arm].body, self._arms[spec.arm].gripper.body, link,
                                                  finger, 0, physicsClientId=c)
+        fixed = [self.table, *self.wall_bodies]
+        self._finger_obstacles = {
+            arm: fixed + [self._arms[other].gripper.body for other in self._arms if other is not arm]
+            + [ur.body for other, ur in self._ur3.items() if other is not arm]
+            for arm in self._arms
+        }
         start = scenario.start_centreline(200)
         if soft:
             self.object = SoftRod(c, scenario.leo, start, cells_across=self.options.softbody_cells, dt=self.dt,
@@ -174,6 +185,7 @@ class PyBulletBackend:
             found = self._enclosed(gripper)
             gripper.set_fingers(self.scenario.leo.width_m if found.size else 0.0)
         else:
+            state.fingers_stopped = False
             gripper.set_fingers(self.geometry.jaws.opening_m)
 
     def command_status(self, arm: Arm) -> CommandStatus:
@@ -264,8 +276,8 @@ class PyBulletBackend:
                     self._ur3[arm].set_joints(self._ur3[arm].q)  # kinematic: gravity must not move it
                 if state.gripper.grasp is not None:
                     state.gripper.grasp.follow(state.commanded)
-                if state.gripper_action == "open" and state.gripper.grasp is not None:
-                    state.gripper.loosen(1.0 - (self._time + self.dt - state.gripper_start_s) / RELEASE_RAMP_S)
+                if state.gripper_action == "open":
+                    self._open_step(arm, state)
             self.object.apply_springs()
             p.stepSimulation(physicsClientId=self.client)
             self._time += self.dt
@@ -302,6 +314,31 @@ class PyBulletBackend:
             state.gripper.loosen(0.0)
             state.gripper_action, state.gripper.closed = None, False
             state.status = CommandStatus(CommandState.SUCCEEDED)
+
+    def _open_step(self, arm: Arm, state: _ArmState) -> None:
+        """One physics step of opening: ramp the grasp down, stop the fingers on an obstacle.
+
+        A force-limited gripper's fingers stop on a wall, the table or the other gripper: wider
+        than the object by RELEASE_MARGIN_M that is a release (the ramp goes on), narrower the
+        Open fails with the gap.
+        """
+        gripper = state.gripper
+        if gripper.grasp is not None:
+            gripper.loosen(1.0 - (self._time + self.dt - state.gripper_start_s) / RELEASE_RAMP_S)
+        if state.fingers_stopped or not gripper.finger_blocked(self._finger_obstacles[arm], self.dt):
+            return
+        gap = gripper.finger_gap()
+        gripper.set_fingers(gap)
+        state.fingers_stopped = True
+        width = self.scenario.leo.width_m
+        if gap < width + RELEASE_MARGIN_M:
+            gripper.loosen(0.0)
+            state.gripper_action, gripper.closed = None, False
+            state.status = CommandStatus(
+                CommandState.FAILED,
+                f"the {arm.value} gripper's fingers stopped on an obstacle at a {gap * 1e3:.1f} mm gap, "
+                f"not wider than the object ({width * 1e3:.1f} mm) (at t = {self._time:.3f} s)",
+            )
 
     def _enclosed(self, gripper: Gripper) -> np.ndarray:
         return enclosed_segments(self.geometry.jaws, gripper.pose(), self.object.centreline())

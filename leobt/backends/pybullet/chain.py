@@ -17,7 +17,7 @@ import numpy as np
 import pybullet as p
 from scipy.spatial.transform import Rotation
 
-from leobt.backends.pybullet.gripper import ConstraintHold, Gripper
+from leobt.backends.pybullet.gripper import Gripper, PinchHold
 from leobt.backends.sim.rod import RodDiscretization, centreline_from_segments
 from leobt.catalog import Shape
 
@@ -154,9 +154,10 @@ class RodChain:
                 p.setCollisionFilterPair(self.body, self.body, self.segment_links[i], self.segment_links[j], 0,
                                          physicsClientId=self.client)
 
-    def hold(self, gripper: Gripper, enclosed: np.ndarray) -> ConstraintHold:
-        """Grasp the enclosed segment nearest the tool (the first of ``enclosed``)."""
-        return ConstraintHold(self.client, gripper.body, self.body, self.segment_links[int(enclosed[0])])
+    def hold(self, gripper: Gripper, enclosed: np.ndarray) -> PinchHold:
+        """Pinch the enclosed segment nearest the tool (the first of ``enclosed``): fix it to the
+        gripper's jaw link, which turns about the jaws' closing axis against the pads' friction."""
+        return PinchHold(self.client, gripper.body, self.body, self.segment_links[int(enclosed[0])])
 
     def apply_springs(self) -> None:
         """Set this step's bending torques τ = −k·θ − c·ω on every joint."""

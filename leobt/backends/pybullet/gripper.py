@@ -4,14 +4,26 @@ The gripper is a palm with two fingers on prismatic joints closing across the to
 its frame is the tool point [x, y, z, θ] (z up, yaw θ), centred between the jaws. A fixed
 constraint to the world, moved every physics step to the trajectory's sample, drives it with a
 force limit, so a closed gripper pressed onto the object stops on it (Fix presses by contact).
-Its size follows the object: the jaws open to d_O plus a margin and reach 0.6·d_O/2 below the
-tool point, so a gripper closing on a rod lying on the table stays clear of the table.
+Its size follows the object and the box: the jaws open to d_O plus a margin and reach 0.6·d_O/2
+below the tool point, so a gripper closing on a rod lying on the table stays clear of the table,
+and up to the palm max(d_O/2, h_B − d_O/2) + 10 mm above it, so the palm (wider than the open
+jaws) stays 10 mm above the rim while the jaws hold the object on the box's floor next to a wall,
+as a packing gripper's fingers must (the MuJoCo gripper's sizes, leobt.backends.mujoco.gripper).
+
+What the jaws close on they hold by a pinch: two small pads on a line across the rod hold its
+position, yaw and twist but let it turn about that line, the jaws' closing axis (the pads'
+torsional friction, ~0.03 N·m, holds a short rod's weight but is far below a stiff rod's
+bending moments over a rim). So the gripper carries a jaw link on a revolute joint about the
+tool's y through the tool point, whose friction is a velocity motor (target 0, force = the
+friction torque: Bullet's implicit dry friction), and the grasp fixes the held segment to the
+jaw: a hinge about the closing axis that sticks below the friction torque.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 import pybullet as p
@@ -22,14 +34,25 @@ from leobt.geometry.pose import Pose4
 
 FINGER_THICKNESS_M = 0.008
 PALM_HEIGHT_M = 0.03
+PALM_RIM_CLEARANCE_M = 0.01
+"""How far the palm stays above the rim (or the object's top) while the jaws hold the object."""
 COUPLING_M = 0.05
 """From the palm's top to the arm's flange (a tool changer and the gripper's housing)."""
 GRIPPER_MASS_KG = 0.1
 FINGER_MASS_KG = 0.005
+JAW_LINK = 2
+JAW_MASS_KG = 0.005
+JAW_INERTIA_KGM2 = 1e-5
+"""The jaw link that carries a grasp on its pinch hinge: a finger's mass, and an inertia of the
+order of a held segment's (scaled) one, so the solver's friction row is not ill-conditioned."""
 DRIVE_FORCE_N = 20.0
 FINGER_FORCE_N = 10.0
 CLOSING_TIME_S = 0.25
+"""The fingers' full stroke, fully open to closed: their speed is capped to it."""
 RELEASE_RAMP_S = 0.3
+FINGER_CONTACT_M = 0.0005
+"""Opening fingers stop when one comes this close to a wall, the table or the other gripper:
+a force-limited gripper stops on what it meets instead of pushing through it."""
 
 
 @dataclass(frozen=True)
@@ -45,10 +68,11 @@ class GripperGeometry:
         return self.jaws.reach_above_m + PALM_HEIGHT_M + COUPLING_M
 
     @classmethod
-    def for_width(cls, width_m: float) -> GripperGeometry:
+    def for_width(cls, width_m: float, box_height_m: float = 0.0) -> GripperGeometry:
+        """The jaws for an object of width d_O packed into a box h_B high (0: no rim to clear)."""
         radius = width_m / 2
         opening = width_m + max(0.02, 0.3 * width_m)
-        below, above = 0.6 * radius, radius + 0.01
+        below, above = 0.6 * radius, max(radius, box_height_m - radius) + PALM_RIM_CLEARANCE_M
         return cls(JawSpace(length_m=max(0.03, 0.5 * width_m), opening_m=opening, reach_below_m=below,
                             reach_above_m=above), finger_height_m=below + above)
 
@@ -58,26 +82,37 @@ def tool_orientation(theta: float) -> list[float]:
     return [0.0, 0.0, math.sin(theta / 2), math.cos(theta / 2)]
 
 
-class ConstraintHold:
-    """A grasp as a fixed constraint between the palm and one rigid part of the object, made
-    where the part is now (no snap), with a force limit that the release ramps down to 0."""
+class Hold(Protocol):
+    """A grasp: kept up with the gripper each step, loosened by the release ramp, then removed."""
 
-    def __init__(self, client: int, palm: int, body: int, link: int) -> None:
+    def follow(self, pose: np.ndarray) -> None: ...
+
+    def loosen(self, fraction_left: float) -> None: ...
+
+    def remove(self) -> None: ...
+
+
+class PinchHold:
+    """A grasp as a fixed constraint between the gripper's jaw link (the pinch hinge) and one rigid
+    part of the object, made where the part is now (no snap), with a force limit that the
+    release ramps down to 0."""
+
+    def __init__(self, client: int, gripper: int, body: int, link: int) -> None:
         self.client = client
-        palm_position, palm_orientation = p.getBasePositionAndOrientation(palm, physicsClientId=client)
+        jaw = p.getLinkState(gripper, JAW_LINK, physicsClientId=client)
         if link == -1:
             position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=client)
         else:
             state = p.getLinkState(body, link, physicsClientId=client)
             position, orientation = state[0], state[1]  # constraints attach to the centre of mass frame
-        inverse = p.invertTransform(palm_position, palm_orientation)
+        inverse = p.invertTransform(jaw[0], jaw[1])
         local_position, local_orientation = p.multiplyTransforms(*inverse, position, orientation)
-        self.constraint = p.createConstraint(palm, -1, body, link, p.JOINT_FIXED, [0, 0, 0], local_position, [0, 0, 0],
-                                             parentFrameOrientation=local_orientation, physicsClientId=client)
+        self.constraint = p.createConstraint(gripper, JAW_LINK, body, link, p.JOINT_FIXED, [0, 0, 0], local_position,
+                                             [0, 0, 0], parentFrameOrientation=local_orientation, physicsClientId=client)
         p.changeConstraint(self.constraint, maxForce=DRIVE_FORCE_N, physicsClientId=client)
 
     def follow(self, pose: np.ndarray) -> None:
-        """Nothing to do: the constraint moves with the palm."""
+        """Nothing to do: the constraint moves with the jaw."""
 
     def loosen(self, fraction_left: float) -> None:
         p.changeConstraint(self.constraint, maxForce=DRIVE_FORCE_N * fraction_left, physicsClientId=self.client)
@@ -89,7 +124,7 @@ class ConstraintHold:
 class Gripper:
     """One gripper body in the world, with its drive constraint and its grasp constraint."""
 
-    def __init__(self, client: int, geometry: GripperGeometry, home: Pose4, color) -> None:
+    def __init__(self, client: int, geometry: GripperGeometry, home: Pose4, color, grasp_friction_torque_nm: float) -> None:
         self.client, self.geometry = client, geometry
         jaws = geometry.jaws
         palm_half = [jaws.length_m / 2 + 0.005, jaws.opening_m / 2 + FINGER_THICKNESS_M + 0.005, PALM_HEIGHT_M / 2]
@@ -105,21 +140,27 @@ class Gripper:
         self.body = p.createMultiBody(
             baseMass=GRIPPER_MASS_KG, baseCollisionShapeIndex=palm, baseVisualShapeIndex=palm_visual,
             basePosition=home.position.tolist(), baseOrientation=tool_orientation(home.theta),
-            linkMasses=[FINGER_MASS_KG, FINGER_MASS_KG], linkCollisionShapeIndices=[finger, finger], linkVisualShapeIndices=[finger_visual] * 2,
-            linkPositions=[[0.0, self.open_offset, finger_z], [0.0, -self.open_offset, finger_z]],
-            linkOrientations=[[0, 0, 0, 1]] * 2, linkInertialFramePositions=[[0, 0, 0]] * 2,
-            linkInertialFrameOrientations=[[0, 0, 0, 1]] * 2, linkParentIndices=[0, 0],
-            linkJointTypes=[p.JOINT_PRISMATIC] * 2, linkJointAxis=[[0, -1, 0], [0, 1, 0]],
+            linkMasses=[FINGER_MASS_KG, FINGER_MASS_KG, JAW_MASS_KG], linkCollisionShapeIndices=[finger, finger, -1],
+            linkVisualShapeIndices=[finger_visual, finger_visual, -1],
+            linkPositions=[[0.0, self.open_offset, finger_z], [0.0, -self.open_offset, finger_z], [0.0, 0.0, 0.0]],
+            linkOrientations=[[0, 0, 0, 1]] * 3, linkInertialFramePositions=[[0, 0, 0]] * 3,
+            linkInertialFrameOrientations=[[0, 0, 0, 1]] * 3, linkParentIndices=[0, 0, 0],
+            linkJointTypes=[p.JOINT_PRISMATIC, p.JOINT_PRISMATIC, p.JOINT_REVOLUTE],
+            linkJointAxis=[[0, -1, 0], [0, 1, 0], [0, 1, 0]],
             physicsClientId=client,
         )
         for link in (-1, 0, 1):
             p.changeDynamics(self.body, link, lateralFriction=1.0, physicsClientId=client)
+        p.changeDynamics(self.body, JAW_LINK, localInertiaDiagonal=[JAW_INERTIA_KGM2] * 3, jointDamping=0.0,
+                         physicsClientId=client)
+        p.setJointMotorControl2(self.body, JAW_LINK, p.VELOCITY_CONTROL, targetVelocity=0.0,
+                                force=grasp_friction_torque_nm, physicsClientId=client)
         self.drive = p.createConstraint(self.body, -1, -1, -1, p.JOINT_FIXED, [0, 0, 0], [0, 0, 0],
                                         home.position.tolist(), childFrameOrientation=tool_orientation(home.theta),
                                         physicsClientId=client)
         p.changeConstraint(self.drive, maxForce=DRIVE_FORCE_N, physicsClientId=client)
         self.closed = False
-        self.grasp: ConstraintHold | None = None
+        self.grasp: Hold | None = None
         self.set_fingers(geometry.jaws.opening_m)
 
     def move_to(self, pose: np.ndarray) -> None:
@@ -132,11 +173,26 @@ class Gripper:
         position, orientation = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
         return Pose4(position[0], position[1], position[2], yaw_of(orientation))
 
+    @property
+    def finger_speed_m_s(self) -> float:
+        """Each finger's top speed: the full stroke (half the opening) in CLOSING_TIME_S."""
+        return self.geometry.jaws.opening_m / 2 / CLOSING_TIME_S
+
     def set_fingers(self, gap_m: float) -> None:
-        """Drive both fingers so the jaws stand ``gap_m`` apart."""
+        """Drive both fingers, at most at their top speed, so the jaws stand ``gap_m`` apart."""
         travel = max(0.0, (self.geometry.jaws.opening_m - gap_m) / 2)
-        p.setJointMotorControlArray(self.body, [0, 1], p.POSITION_CONTROL, targetPositions=[travel, travel],
-                                    forces=[FINGER_FORCE_N] * 2, physicsClientId=self.client)
+        for finger in (0, 1):
+            p.setJointMotorControl2(self.body, finger, p.POSITION_CONTROL, targetPosition=travel, force=FINGER_FORCE_N,
+                                    maxVelocity=self.finger_speed_m_s, physicsClientId=self.client)
+
+    def finger_blocked(self, obstacles: list[int], dt: float) -> bool:
+        """Whether a finger is within FINGER_CONTACT_M (plus a step's travel) of an obstacle body."""
+        reach = FINGER_CONTACT_M + self.finger_speed_m_s * dt
+        return any(
+            p.getClosestPoints(self.body, obstacle, reach, linkIndexA=finger, physicsClientId=self.client)
+            for finger in (0, 1)
+            for obstacle in obstacles
+        )
 
     def loosen(self, fraction_left: float) -> None:
         """Lower the grasp's hold (the release ramp); at 0 the grasp is removed."""

@@ -13,6 +13,10 @@ leobt.backends.sim.rod and docs/simulation.md):
 - ``angular_damping`` 0.1 /s before inertia scaling, divided by Is so the drag torque is the
   same as without scaling.
 - ``solver_iterations`` 50: fewer let a grasped chain sag at its constraints.
+- ``grasp_friction_torque_nm`` 0.03: the moment above which a held rod turns in the jaws about
+  their closing axis, the two pads' torsional friction 2·μ·N·(2/3)·a ≈ 0.027 N·m (μ 0.8, a 5 N
+  squeeze, 5 mm patches), as the MuJoCo backend's: a short rod's weight over a lever does not
+  turn it, a stiff rod's bending moments over a rim (~1 N·m) do; 0 is a free hinge.
 - ``softbody_cells`` 2 cells across the section and ``softbody_dt`` 1/1000 s for the
   deformable model (finer meshes bend closer to theory but run several times slower).
 
@@ -45,6 +49,7 @@ class PyBulletOptions:
     angular_damping: float = 0.1
     solver_iterations: int = 50
     friction: float = 0.8
+    grasp_friction_torque_nm: float = 0.03
     softbody_cells: int = 2
     softbody_dt: float = 1.0 / 1000
 
@@ -69,7 +74,7 @@ def options_from_mapping(data: dict[str, Any] | None, overrides: dict[str, Any] 
         kind = int if known[key].type in ("int", int) else float
         if isinstance(value, bool) or not isinstance(value, (int, float)) or (kind is int and int(value) != value):
             raise PyBulletOptionError(f"pybullet: option {key!r} must be {'an integer' if kind is int else 'a number'}, got {value!r}")
-        if not value > 0 and key not in ("linear_damping", "angular_damping"):
+        if not value > 0 and key not in ("linear_damping", "angular_damping", "grasp_friction_torque_nm"):
             raise PyBulletOptionError(f"pybullet: option {key!r} must be positive, got {value!r}")
         values[key] = kind(value)
     if values.get("segments", 2) < 2:
