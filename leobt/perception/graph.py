@@ -27,7 +27,7 @@ from leobt.perception.skeleton import smooth_polyline
 def neighbour_graph(points: np.ndarray, radius_m: float, max_gap_m: float) -> csr_matrix:
     """Weighted graph of neighbours, with bridges of at most ``max_gap_m`` between pieces; both
     directions of every edge stored, so that searches need not symmetrise it."""
-    rows, cols = cKDTree(points).query_pairs(radius_m, output_type="ndarray").T
+    rows, cols = cKDTree(points, balanced_tree=False).query_pairs(radius_m, output_type="ndarray").T
     graph = _symmetric(points, rows, cols)
     count, labels = connected_components(graph, directed=False)
     if count > 1:
@@ -76,7 +76,7 @@ def arc_length_on(points_xy: np.ndarray, polyline_xy: np.ndarray, step_m: float 
     dense = np.column_stack([np.interp(s, along, polyline_xy[:, k]) for k in range(2)])
     tangent = np.gradient(dense, axis=0)
     tangent /= np.maximum(np.linalg.norm(tangent, axis=1, keepdims=True), 1e-12)
-    j = cKDTree(dense).query(points_xy)[1]
+    j = cKDTree(dense, balanced_tree=False).query(points_xy)[1]
     offset = np.sum((points_xy - dense[j]) * tangent[j], axis=1)
     spacing = s[1] - s[0]
     low = np.where(j == 0, -np.inf, -spacing / 2)
