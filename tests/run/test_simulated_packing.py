@@ -24,17 +24,7 @@ OBJECT, BOX = "PUF-250", "314x232x80"
 E_TOLERANCE = 0.25  # pack.yaml's e_converged tolerance: |e − e*| ≤ 25 % of e*
 MAX_SIM_TIME_S = 60.0  # the run needs ~18 s of simulated time; a stuck run ends here
 
-ENGINES = [
-    "mujoco",
-    pytest.param(
-        "pybullet",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="PyBullet's palm is only d_O/2 + 10 mm above the tool point: at the first "
-            "placement it hits the -y wall (the MuJoCo gripper's fingers reach above the rim)",
-        ),
-    ),
-]
+ENGINES = ["mujoco", "pybullet"]
 
 
 @pytest.mark.parametrize("engine", ENGINES)
