@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import open3d as o3d
-from scipy.ndimage import binary_dilation
+from scipy.ndimage import maximum_filter
 
 from leobt.catalog import Box
 from leobt.perception.ceiling import above_object
@@ -135,7 +135,7 @@ def _near_candidates(shape: tuple[int, int], stride: int, in_slab) -> tuple[np.n
     h, w = shape
     grid_rows, grid_cols = np.meshgrid(np.arange(0, h, stride), np.arange(0, w, stride), indexing="ij")
     hits = in_slab(grid_rows.ravel(), grid_cols.ravel())[1].reshape(grid_rows.shape)
-    near = binary_dilation(hits, structure=np.ones((3, 3), dtype=bool))
+    near = maximum_filter(hits, size=3, mode="constant")  # the tiles next to a hit (half the time of binary_dilation)
     # Rows of tiles, then each tile's columns: raster order without a full-resolution mask.
     rows, tile_cols = np.nonzero(np.repeat(near, stride, axis=0)[:h])
     cols = (tile_cols[:, None] * stride + np.arange(stride)).ravel()
@@ -149,11 +149,13 @@ def _supported(depth: np.ndarray, keep: np.ndarray, rows: np.ndarray, cols: np.n
     in depth: drops flying pixels (mixed returns between an object's edge and the table) and
     lone noisy table pixels that rose above the clearance."""
     h, w = depth.shape
-    d = depth[rows, cols]
+    flat_depth, flat_keep = depth.ravel(), keep.ravel()  # 1-D gathers: twice as fast as 2-D ones
+    index = rows * w + cols
+    d = flat_depth[index]
     support = np.zeros(len(rows), dtype=int)
-    for dr, dc in ((0, 1), (0, -1), (1, 0), (-1, 0)):
-        r, c = np.clip(rows + dr, 0, h - 1), np.clip(cols + dc, 0, w - 1)
-        support += keep[r, c] & (np.abs(depth[r, c] - d) <= jump_m) & ((r != rows) | (c != cols))
+    for offset, inside in ((1, cols < w - 1), (-1, cols > 0), (w, rows < h - 1), (-w, rows > 0)):
+        neighbour = np.where(inside, index + offset, index)
+        support += inside & flat_keep[neighbour] & (np.abs(flat_depth[neighbour] - d) <= jump_m)
     return support >= least
 
 
