@@ -21,14 +21,16 @@ def object_height(cell_top: np.ndarray) -> float:
     return float(np.median(cell_top))
 
 
-def above_object(points: np.ndarray, config: PerceptionConfig) -> np.ndarray:
-    """(n,) True for the points that rise above the object (gripper bodies and fingers)."""
+def above_object(points: np.ndarray, config: PerceptionConfig, lying_top_m: float) -> np.ndarray:
+    """(n,) True for the points that rise above the object (gripper bodies and fingers); d_O is
+    estimated from the cells whose top is below ``lying_top_m`` (an object lying on the rim)."""
     if len(points) == 0:
         return np.zeros(0, dtype=bool)
     cells = Cells.of(points[:, :2], config.ceiling_cell_m)
     top = np.full(len(cells), -np.inf)
     np.maximum.at(top, cells.of_point, points[:, 2])
-    height = object_height(top)
+    lying = top[top <= lying_top_m]
+    height = object_height(lying if len(lying) else top)
     margin = config.ceiling_margin_m + config.ceiling_margin_ratio * height
     low = points[:, 2] <= height + margin
     seed = np.ones(len(cells), dtype=bool)

@@ -113,7 +113,7 @@ def extract(frame: DepthFrame, box: Box, config: PerceptionConfig) -> RawCloud:
     points[:, 2] = height
     off_walls = ~_on_walls(points, box, config)
     points, rows, cols = points[off_walls], rows[off_walls], cols[off_walls]
-    below = ~above_object(points, config)
+    below = ~above_object(points, config, box.height_m + config.lying_top_above_box_m)
     points, rows, cols = points[below], rows[below], cols[below]
     h, w = frame.shape
     border = (rows < config.border_px) | (rows >= h - config.border_px) | (cols < config.border_px) | (cols >= w - config.border_px)

@@ -31,8 +31,16 @@ class PerceptionConfig:
     # span more than 1.5 n pixels (a 30 mm rod 1.1 m below an L515: 12 px); 1 tests every pixel.
     coarse_stride_px: int = 4
     table_clearance_m: float = 0.006  # points lower than this are the table or the box floor
-    # The ceiling: arms and grippers are above the object; what is higher than h_B + this is cut.
-    max_height_above_box_m: float = 0.06
+    # The ceiling: what is higher than h_B + this is cut. A stiff rod propped on the rim rises
+    # outside as a lever (PEF-972 in 270x207x80: its tail to h_B + 0.35 m, 0.6 m beyond the rim),
+    # so the ceiling is high; grippers are cut by the climb rule. Not higher: the default camera
+    # (1.1 m up, 70° wide) sees 0.5 m either side of its axis at h_B + 0.3 m; a tail higher up
+    # leaves the image and the frame would be refused as cut by the border.
+    max_height_above_box_m: float = 0.3
+    # An object lying on the rim has its top below h_B + this; d_O (the object's top, which sets
+    # the ceiling over the object) is estimated from the cells below it only, so neither a tail
+    # in the air nor a palm over the box raises it.
+    lying_top_above_box_m: float = 0.06
     # Above the object (grippers pressing or holding it): higher than d_O (2 d_O inside the box)
     # plus a margin, unless reached from the object's top-view cells by a climb (see ceiling.py).
     ceiling_cell_m: float = 0.008
