@@ -5,6 +5,9 @@ straight, S) over 10 frames (shapes in turn), with a jittered camera pose and L5
 dropout and flying pixels. Prints the paper's accuracy table (length and width estimate as %
 of ground truth, mean ± sd) beside the paper's figures, and milliseconds per 640 x 480 frame.
 Run on one core: ``python bench/perception.py`` (it pins BLAS/OpenMP threads to 1 itself).
+``--against DIR`` also times an older copy of the pipeline (DIR holding the package ``oldperc``,
+see docs/perception.md) on the same frames, interleaved, best of 3 each: the ratio of the two
+holds under a changing load, the absolute figures do not.
 """
 
 from __future__ import annotations
@@ -15,6 +18,8 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
+import importlib  # noqa: E402
+import sys  # noqa: E402
 import time  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -51,7 +56,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=10, help="frames per object")
     parser.add_argument("--save", metavar="FILE.npz", help="also write the first frame, for leobt perceive")
+    parser.add_argument("--against", metavar="DIR", help="also time the package oldperc found in DIR (best of 3 each)")
     args = parser.parse_args()
+    old_perceive = None
+    if args.against:
+        sys.path.insert(0, args.against)
+        try:
+            old_perceive = importlib.import_module("oldperc").perceive
+        except ImportError as error:
+            parser.error(f"--against {args.against}: no package oldperc there ({error})")
+    old_times: list[float] = []
     box = parse_box("270x207x80")
     rng = np.random.default_rng(2024)
     times: list[float] = []
@@ -72,9 +86,17 @@ def main() -> None:
             frame = render(K, T, (480, 640), [Rod(line, leo.section)], box, seed=int(rng.integers(1 << 31)))
             if args.save and not times:
                 frame.save_npz(args.save)
-            start = time.perf_counter()
-            result = perceive(frame, box)
-            times.append(time.perf_counter() - start)
+            new_best, old_best = np.inf, np.inf
+            for _ in range(3 if old_perceive else 1):
+                start = time.perf_counter()
+                result = perceive(frame, box)
+                new_best = min(new_best, time.perf_counter() - start)
+                if old_perceive:
+                    start = time.perf_counter()
+                    old_perceive(frame, box)
+                    old_best = min(old_best, time.perf_counter() - start)
+            times.append(new_best)
+            old_times.append(old_best)
             if not result.ok:
                 failures += 1
                 continue
@@ -94,7 +116,14 @@ def main() -> None:
         print(f"{shape:<9} length {v[:, 0].mean():6.2f} ± {v[:, 0].std():4.2f} %   width {v[:, 1].mean():6.2f} ± {v[:, 1].std():4.2f} %   ({len(v)} frames)")
     ms = np.array(times) * 1e3
     print(f"methods: {methods}; failures: {failures} of {len(times)} frames")
-    print(f"time per 640 x 480 frame: median {np.median(ms):.1f} ms, 90th percentile {np.percentile(ms, 90):.1f} ms (one thread)")
+    best = " (best of 3)" if old_perceive else ""
+    print(f"time per 640 x 480 frame: median {np.median(ms):.1f} ms, 90th percentile {np.percentile(ms, 90):.1f} ms (one thread){best}")
+    if old_perceive:
+        old_ms = np.array(old_times) * 1e3
+        print(
+            f"older copy on the same frames: median {np.median(old_ms):.1f} ms, 90th percentile {np.percentile(old_ms, 90):.1f} ms; "
+            f"time ratio new/old {ms.sum() / old_ms.sum():.2f} (median of per-frame ratios {np.median(ms / old_ms):.2f})"
+        )
 
 
 if __name__ == "__main__":
