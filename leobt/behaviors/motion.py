@@ -10,7 +10,7 @@ starts it; the node is RUNNING until the backend reports it complete. The comman
   template over the active arm standing at p^L;
 - Approach: to z* of a reference (the object's centre line), at the current x, y, θ;
 - Fix: to the object's surface z* + Δf, pressing it: u = [x, y, z* + Δf, θ];
-- Leave: back to the initial height: u = [x, y, z(t0), θ];
+- Leave: back to the initial height: u = [x, y, z(t0), θ] (optionally only from below the rim);
 - Reset: back to the initial pose x(t0): up first, across, then down.
 
 A plan that cannot be made (a target outside the workspace, too close to the object) is a
@@ -130,13 +130,23 @@ class Fix(EndEffectorMotion):
 
 
 class Leave(EndEffectorMotion):
-    """a4 Leave: return to the initial height z(t0) at the current x, y, θ."""
+    """a4 Leave: up to the initial height z(t0) at the current x, y, θ; with ``rise:
+    below_rim`` only from below the box's rim: a grasp on a tail already in the air above the
+    rim stays where it is, since lifting a stiff rod propped on the rim levers its packed part
+    out of the box."""
 
     PRIMITIVE = "leave"
     KEYS: ClassVar[Mapping[str, Access]] = ROLE_KEYS
 
+    def __init__(self, *, name: str, arm: str, rise: str = "always", remap: Mapping[str, str] | None = None) -> None:
+        super().__init__(name=name, arm=arm, remap=remap)
+        self.rise = rise
+
     def plan(self, arm: Arm, current: Pose4) -> Trajectory:
-        return vertical_move(current.as_array(), self.backend.home_pose(arm).z, self.backend.motion_limits)
+        z = self.backend.home_pose(arm).z
+        if self.rise == "below_rim" and current.z > self.backend.box.height_m:
+            z = current.z
+        return vertical_move(current.as_array(), z, self.backend.motion_limits)
 
 
 class Reset(EndEffectorMotion):

@@ -29,6 +29,11 @@ ARM = Param("arm", "choice", "which arm: the active r, the assistant r̄, or a f
 TARGET = Param("target", "choice", "the reference point: grasp p^G, place p^L or fix p^F", choices=("grasp", "place", "fix"))
 DELTA_H = Param("delta_h_m", "number", "Δh: Hover's height above the reference", 0.08, minimum=0.0, exclusive_minimum=True, maximum=0.5, unit="m")
 DELTA_F = Param("delta_f_m", "number", "Δf: Fix's height above z* (the object's surface, less a press)", 0.012, minimum=-0.1, maximum=0.2, unit="m")
+RISE = Param(
+    "rise", "choice", "Leave: always up to z(t0), or only from below the box's rim (below_rim: a grasp on a tail "
+    "in the air stays put; lifting it would lever a stiff rod's packed part out)", "always",
+    choices=("always", "below_rim"),
+)
 PRIMITIVES = ("hover", "approach", "fix", "leave", "reset")
 TARGETED = ("hover", "approach", "fix")
 
@@ -157,8 +162,8 @@ register(NodeType(
     (ARM, TARGET, DELTA_F), _leaf(Fix), keys=tuple(Fix.KEYS), needs=MOTION, label=_targeted("fix"),
 ))
 register(NodeType(
-    "leave", "action", "Leave: back up to the initial height z(t0) at the current x, y.",
-    (ARM,), _leaf(Leave), keys=tuple(Leave.KEYS), needs=MOTION,
+    "leave", "action", "Leave: back up to the initial height z(t0) at the current x, y (optionally only from below the rim).",
+    (ARM, RISE), _leaf(Leave), keys=tuple(Leave.KEYS), needs=MOTION,
 ))
 register(NodeType(
     "reset", "action", "Reset: back to the initial pose x(t0) (up, across, down), out of the camera's view.",
@@ -192,6 +197,8 @@ def _build_movement(spec: NodeSpec, children: list[Behaviour]) -> Behaviour:
         options["target"] = params["target"]
     if primitive == "hover":
         options["delta_h_m"] = params["delta_h_m"]
+    if primitive == "leave":
+        options["rise"] = params["rise"]
     if primitive == "fix":
         options["delta_f_m"] = params["delta_f_m"]
     steps.append(PRIMITIVE_CLASSES[primitive](name=primitive, remap=remap, **options))
@@ -212,6 +219,7 @@ register(NodeType(
         HOLD,
         DELTA_H,
         DELTA_F,
+        RISE,
     ),
     _build_movement,
     keys=tuple(Hover.KEYS),

@@ -109,6 +109,21 @@ def test_stopping_the_tree_halts_the_running_arm(scenario, tmp_path):
     assert tree.root.status.name == I
 
 
+@pytest.mark.parametrize("above_rim_m", [-0.05, 0.09])
+def test_leave_below_rim_lifts_only_a_grasp_below_the_rim(scenario, tmp_path, above_rim_m):
+    """rise: below_rim: a grasp low beside the box goes up to z(t0); one on a tail already in
+    the air above the rim stays where it is (lifting it would lever a stiff rod's packed part)."""
+    backend = ScriptedBackend(scenario)
+    home = backend.home_pose(Arm.LEFT)
+    start = Pose4(-0.3, 0.02, scenario.box.height_m + above_rim_m, 0.2)
+    backend.poses[Arm.LEFT] = start
+    tree = tree_from_yaml("root:\n  leave: {arm: left, rise: below_rim}\n", tmp_path, backend)
+    assert run_until_done(tree, backend)[-1]["leave"] == S
+    end = backend.pose(Arm.LEFT)
+    assert (end.x, end.y, end.theta) == pytest.approx((start.x, start.y, start.theta))
+    assert end.z == pytest.approx(home.z if above_rim_m < 0 else start.z)
+
+
 @pytest.fixture
 def planned(scenario):
     """The blackboard after observing a straight rod beside the box and planning for Left."""
