@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
+from leobt.backends.sim.stepping import ControlStepping
 from leobt.errors import LeobtError, did_you_mean
 
 
@@ -20,7 +21,7 @@ class MuJoCoOptionError(LeobtError):
 
 
 @dataclass(frozen=True)
-class MuJoCoOptions:
+class MuJoCoOptions(ControlStepping):
     """Engine settings (SI units); the names shared with PyBulletOptions mean the same.
 
     ``damping_time_s`` τ gives each rod joint a damping τ·k; ``linear_damping`` c (1/s) drags
@@ -64,15 +65,6 @@ class MuJoCoOptions:
             )
         if self.segments < 2 or self.solver_iterations < 1:
             raise MuJoCoOptionError("mujoco options 'segments' must be >= 2 and 'solver_iterations' >= 1")
-
-    @property
-    def substeps(self) -> int:
-        """Physics steps per control period (at least one)."""
-        return max(1, round(1.0 / (self.control_hz * self.dt)))
-
-    @property
-    def control_period_s(self) -> float:
-        return self.substeps * self.dt
 
 
 INTEGRATORS = ("discrete", "implicitfast", "implicit", "Euler", "RK4")

@@ -30,6 +30,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 from typing import Any
 
+from leobt.backends.sim.stepping import ControlStepping
 from leobt.errors import LeobtError, did_you_mean
 
 
@@ -38,7 +39,7 @@ class PyBulletOptionError(LeobtError):
 
 
 @dataclass(frozen=True)
-class PyBulletOptions:
+class PyBulletOptions(ControlStepping):
     """Engine settings; defaults measured to hold for every catalog material (bench/fidelity.py)."""
 
     segments: int = 20
@@ -52,15 +53,6 @@ class PyBulletOptions:
     grasp_friction_torque_nm: float = 0.03
     softbody_cells: int = 2
     softbody_dt: float = 1.0 / 1000
-
-    @property
-    def substeps(self) -> int:
-        """Physics steps per control period (at least one)."""
-        return max(1, round(1.0 / (self.control_hz * self.dt)))
-
-    @property
-    def control_period_s(self) -> float:
-        return self.substeps * self.dt
 
 
 def options_from_mapping(data: dict[str, Any] | None, overrides: dict[str, Any] | None = None) -> PyBulletOptions:
