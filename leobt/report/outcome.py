@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import py_trees
 from py_trees.common import Status
+from scipy.spatial import cKDTree
 
 from leobt.backends.base import Backend, Capability
 from leobt.geometry.shape_difference import similarity
@@ -166,8 +167,6 @@ def collect_outcome(record: RunRecord, backend: Backend, root: py_trees.behaviou
         outside = _outside_box_m(true_centreline, backend)
         report["ground_truth"] = {"max_outside_box_mm": round(outside * 1e3, 2)}
         if template is not None:
-            from scipy.spatial import cKDTree
-
             gaps = cKDTree(template.points).query(true_centreline)[0]
             report["ground_truth"]["centreline_to_template_mean_mm"] = round(float(gaps.mean()) * 1e3, 2)
         if tree_success and outside > OUTSIDE_TOLERANCE_M:

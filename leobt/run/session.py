@@ -10,6 +10,7 @@ status change goes to the trace; the outputs are written even when the run fails
 from __future__ import annotations
 
 import json
+import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,7 +19,6 @@ from typing import Any
 import py_trees
 from py_trees.common import Status
 
-from leobt.backends.base import Capability
 from leobt.backends.registry import backend_capabilities, create_backend
 from leobt.behaviors.context import RunContext
 from leobt.geometry.template import spiral_template
@@ -82,7 +82,7 @@ def run_packing(options: RunOptions) -> RunResult:
     wall_start = time.perf_counter()
     backend = create_backend(options.backend, scenario, gui=options.gui, **options.backend_options)
     record = RunRecord(options=options, spec=spec)
-    trace_stream = (out_dir / "trace.jsonl").open("w", encoding="utf-8") if out_dir else open("/dev/null", "w")
+    trace_stream = (out_dir / "trace.jsonl").open("w", encoding="utf-8") if out_dir else open(os.devnull, "w")
     recorder = FrameRecorder(backend, period_s=0.5) if options.record else None
     try:
         tree.setup(context=RunContext(backend=backend, scenario=scenario))
@@ -132,7 +132,3 @@ def run_packing(options: RunOptions) -> RunResult:
     progress.finish(outcome.summary_line())
     return RunResult(success=bool(outcome.report["success"]), report=outcome.report)
 
-
-def ground_truth_available(backend_name: str) -> bool:
-    """Whether a backend can give the object's true centre line for the report."""
-    return Capability.GROUND_TRUTH in backend_capabilities(backend_name)
