@@ -30,10 +30,16 @@ class PlanReferences(Leaf):
         min_advance_m: float,
         wall_clearance_m: float,
         end_margin_m: float,
+        finger_thickness_m: float,
+        jaw_length_m: float,
         remap: Mapping[str, str] | None = None,
     ) -> None:
         super().__init__(name=name, remap=remap)
-        self.parameters = ReferenceParameters(placing_offset_m, fixing_distance_m, min_advance_m, wall_clearance_m, end_margin_m)
+        self.parameters = ReferenceParameters(
+            delta_l_m=placing_offset_m, delta_f_m=fixing_distance_m, min_advance_m=min_advance_m,
+            wall_clearance_m=wall_clearance_m, end_margin_m=end_margin_m,
+            finger_thickness_m=finger_thickness_m, jaw_length_m=jaw_length_m,
+        )
 
     def update(self) -> Status:
         try:

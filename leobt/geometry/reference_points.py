@@ -28,10 +28,14 @@ Where the paper is silent leobt decides, and says so here:
 - the placing pose is inset from the box's inner walls: the template lays the outer loop's
   centre line d_O/2 from a wall, but the active arm places the object still holding it, with
   a finger on each side, so a finger would have to sit inside the wall. p^L's pose is moved
-  (per axis) so the centre line is at least d_O/2 + ``wall_clearance_m`` from every wall: room
-  for the finger (8 mm thick in the simulated grippers) and a margin. A real gripper has the
-  same problem; after the release the foam relaxes towards the wall (the report's similarity
-  and e say what the inset costs). p^L's index k and the template itself are unchanged.
+  (per axis) so the gripper's footprint at its yaw θ keeps ``wall_clearance_m`` from every
+  wall: the fingers' outer faces (d_O/2 + ``finger_thickness_m`` from the centre line, across
+  the jaws) and the jaws' ends (``jaw_length_m``/2 along them) turned by θ, so a wall along x
+  needs (d_O/2 + t)·|cos θ| + (ℓ/2)·|sin θ| + clearance, and never less than d_O/2 (8 mm
+  fingers and 30 mm jaws in the simulated grippers: d_O/2 + 14 mm when the jaws lie along the
+  wall). A real gripper has the same problem; after the release the foam relaxes towards the
+  wall (the report's similarity and e say what the inset costs). p^L's index k and the
+  template itself are unchanged.
 """
 
 from __future__ import annotations
@@ -50,14 +54,16 @@ from leobt.geometry.template import Template
 @dataclass(frozen=True)
 class ReferenceParameters:
     """δ_l, δ_f (paper values for PEF-972: 50 mm and 100 mm), the minimum advance per cycle,
-    the placing pose's clearance from the walls beyond d_O/2 (a finger's room) and how far
-    from the object's end the last grasp closes."""
+    the placing gripper's clearance from the walls, how far from the object's end the last
+    grasp closes, and the gripper's finger thickness and jaw length (its footprint)."""
 
     delta_l_m: float = 0.050
     delta_f_m: float = 0.100
     min_advance_m: float = 0.150
-    wall_clearance_m: float = 0.014
+    wall_clearance_m: float = 0.006
     end_margin_m: float = 0.03
+    finger_thickness_m: float = 0.008
+    jaw_length_m: float = 0.030
 
 
 @dataclass(frozen=True)
@@ -126,12 +132,17 @@ def fixing_index(template: Template, k: int, active: Arm, delta_f_m: float) -> i
     return on_side[0] if len(on_side) == 1 else candidates[0]
 
 
-def inset_from_walls(point: np.ndarray, template: Template, clearance_m: float) -> np.ndarray:
-    """The point moved (per axis) to at least d_O/2 + clearance inside the box's inner walls."""
-    margin = template.leo.width_m / 2 + clearance_m
-    half = np.array([template.box.length_m / 2, template.box.width_m / 2]) - margin
+def inset_from_walls(point: np.ndarray, theta: float, template: Template, params: ReferenceParameters) -> np.ndarray:
+    """The point moved (per axis) so the gripper's footprint at yaw θ keeps the clearance from
+    the box's inner walls (and the centre line at least d_O/2 from them)."""
+    across = template.leo.width_m / 2 + params.finger_thickness_m  # a finger's outer face
+    along = params.jaw_length_m / 2
+    c, s = abs(np.cos(theta)), abs(np.sin(theta))
+    reach = np.array([along * c + across * s, along * s + across * c]) + params.wall_clearance_m
+    margin = np.maximum(reach, template.leo.width_m / 2)
+    half = np.maximum(np.array([template.box.length_m / 2, template.box.width_m / 2]) - margin, 0.0)
     inset = np.array(point, dtype=float)
-    inset[:2] = np.clip(inset[:2], -np.maximum(half, 0.0), np.maximum(half, 0.0))
+    inset[:2] = np.clip(inset[:2], -half, half)
     return inset
 
 
@@ -160,12 +171,13 @@ def reference_points(
     along = cumulative_length(skeleton)
     g = int(np.clip(np.searchsorted(along, along[-1] - length_to_end), 0, len(skeleton) - 2))
     grasp_yaw = _yaw_at(object_frames(skeleton), g)
-    p_l = inset_from_walls(template.points[k], template, params.wall_clearance_m)
+    placing_yaw = _yaw_at(frames, k)
+    p_l = inset_from_walls(template.points[k], placing_yaw, template, params)
     p_f = template.points[f]
     return ReferencePoints(
         k=k,
         f=f,
-        placing=Pose4(p_l[0], p_l[1], p_l[2], _yaw_at(frames, k)),
+        placing=Pose4(p_l[0], p_l[1], p_l[2], placing_yaw),
         grasping=Pose4(p_g[0], p_g[1], p_g[2], grasp_yaw),
         fixing=Pose4(p_f[0], p_f[1], p_f[2], _yaw_at(frames, f)),
         active=active,

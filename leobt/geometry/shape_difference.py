@@ -32,7 +32,8 @@ class ShapeDifference:
 def shape_difference(
     inside_points: np.ndarray, template_points: np.ndarray, s: int, corresponding: np.ndarray
 ) -> ShapeDifference:
-    """e for a split s; ``corresponding`` (M, 3) holds p̂_i (rows i ≤ s are ignored).
+    """e for a split s; ``corresponding`` (M, 3) holds p̂_i (rows i ≤ s are ignored, and so
+    are NaN rows past s: template points whose part of the object is not in view).
 
     With s = 0 (nothing packed yet) e_in is 0, as in the paper's figure; with points packed but
     none seen inside the box e_in is NaN, and so is e: the caller decides what that means.
@@ -52,7 +53,8 @@ def shape_difference(
         e_out = 0.0
     else:
         gaps = np.linalg.norm(template_points[s:] - np.asarray(corresponding, dtype=float)[s:], axis=1)
-        e_out = float(np.mean(gaps))
+        seen = gaps[np.isfinite(gaps)]  # p*_i past p*_s with no p̂_i: that part of the object is out of view
+        e_out = float(np.mean(seen)) if len(seen) else float("nan")
     w = s / m
     return ShapeDifference(e_in=e_in, e_out=e_out, e=w * e_in + (1 - w) * e_out, s=s, m=m)
 

@@ -261,8 +261,10 @@ register(NodeType(
         Param("placing_offset_m", "number", "δ_l: distance of p^L from the box's j_B axis", 0.05, minimum=0.0, maximum=1.0, unit="m"),
         Param("fixing_distance_m", "number", "δ_f: distance of p^F from p^L", 0.10, minimum=0.0, exclusive_minimum=True, maximum=1.0, unit="m"),
         Param("min_advance_m", "number", "least arc length past the packed part for p^L", 0.15, minimum=0.0, maximum=2.0, unit="m"),
-        Param("wall_clearance_m", "number", "room beside the object for a finger: p^L's pose is inset so its centre line is d_O/2 + this from the walls", 0.014, minimum=0.0, maximum=0.2, unit="m"),
+        Param("wall_clearance_m", "number", "room between the placing gripper's footprint (at its yaw) and the walls: p^L's pose is inset by it", 0.006, minimum=0.0, maximum=0.2, unit="m"),
         Param("end_margin_m", "number", "the last cycle grasps and places the object this far from its end", 0.03, minimum=0.0, maximum=0.5, unit="m"),
+        Param("finger_thickness_m", "number", "a finger's thickness: its outer face is d_O/2 + this from the held centre line", 0.008, minimum=0.0, maximum=0.1, unit="m"),
+        Param("jaw_length_m", "number", "the jaws' length along the held object (the footprint turned by the gripper's yaw)", 0.03, minimum=0.0, maximum=0.3, unit="m"),
     ),
     _leaf(PlanReferences), keys=tuple(PlanReferences.KEYS),
 ))

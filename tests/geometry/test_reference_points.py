@@ -5,7 +5,7 @@ import pytest
 
 from leobt.arms import Arm
 from leobt.catalog import parse_box, parse_object
-from leobt.geometry.reference_points import ReferenceParameters, nearest_arm, reference_points
+from leobt.geometry.reference_points import ReferenceParameters, inset_from_walls, nearest_arm, reference_points
 from leobt.geometry.template import spiral_template
 
 BOX, PEF = parse_box("270x207x80"), parse_object("PEF-972")
@@ -67,9 +67,29 @@ def test_the_placing_pose_leaves_a_finger_room_from_the_wall():
     template = spiral_template(BOX, PEF, points=150)
     refs = reference_points(template, 0, straight_skeleton(PEF.length_m), Arm.LEFT, PARAMS)
     wall_y = -BOX.width_m / 2
-    assert PEF.width_m / 2 <= template.points[refs.k, 1] - wall_y < PEF.width_m / 2 + PARAMS.wall_clearance_m
-    assert refs.placing.y - wall_y == pytest.approx(PEF.width_m / 2 + PARAMS.wall_clearance_m)
+    # The footprint's reach towards the wall at the placing yaw: a finger's face across, half a jaw along.
+    room = (
+        (PEF.width_m / 2 + PARAMS.finger_thickness_m) * np.cos(refs.placing.theta)
+        + PARAMS.jaw_length_m / 2 * abs(np.sin(refs.placing.theta)) + PARAMS.wall_clearance_m
+    )
+    assert PEF.width_m / 2 <= template.points[refs.k, 1] - wall_y < room
+    assert refs.placing.y - wall_y == pytest.approx(room)
     assert refs.placing.x == pytest.approx(template.points[refs.k, 0])  # far from the ±x walls: unchanged
+
+
+@pytest.mark.parametrize("theta_deg", [0.0, -48.8, 30.0, 90.0])
+def test_the_inset_keeps_the_turned_gripper_footprint_clear_of_every_wall(theta_deg):
+    # A placing point on the box's corner: the footprint's corners, turned by θ, stay the clearance inside.
+    theta = np.radians(theta_deg)
+    template = spiral_template(BOX, PEF, points=150)
+    corner = np.array([BOX.length_m / 2, -BOX.width_m / 2, PEF.width_m / 2])
+    inset = inset_from_walls(corner, theta, template, PARAMS)
+    across, along = PEF.width_m / 2 + PARAMS.finger_thickness_m, PARAMS.jaw_length_m / 2
+    tangent, closing = np.array([np.cos(theta), np.sin(theta)]), np.array([-np.sin(theta), np.cos(theta)])
+    corners = inset[:2] + np.array([a * along * tangent + b * across * closing for a in (-1, 1) for b in (-1, 1)])
+    gap_to_walls = np.array([BOX.length_m / 2, BOX.width_m / 2]) - np.abs(corners).max(axis=0)
+    # Both axes are clipped at the corner, and with these sizes every yaw reaches farther than d_O/2.
+    assert gap_to_walls == pytest.approx([PARAMS.wall_clearance_m] * 2, abs=1e-9)
 
 
 def test_the_last_cycle_grasps_end_margin_before_the_end():
