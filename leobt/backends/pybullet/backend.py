@@ -10,6 +10,8 @@ arms; a fault ends the run and fails every command with what happened and when.
 from __future__ import annotations
 
 import math
+import os
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -26,6 +28,7 @@ from leobt.backends.pybullet.options import options_from_mapping
 from leobt.backends.pybullet.scene import build_table, build_walls
 from leobt.backends.pybullet.softbody import SoftRod
 from leobt.backends.pybullet.ur3_arm import UR3Arm
+from leobt.backends.registry import BackendError
 from leobt.backends.sim import guards
 from leobt.backends.sim.depth_noise import noisy_depth
 from leobt.backends.sim.guards import mm_text
@@ -85,6 +88,9 @@ class PyBulletBackend:
         self.box = scenario.box
         self.options = options_from_mapping(scenario.engine.get("pybullet"), options)
         self.motion_limits = MotionLimits()
+        if gui and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+            # PyBullet would print "cannot connect to X server" and end the process
+            raise BackendError("--gui needs a display (DISPLAY is not set): run without --gui, or under xvfb-run")
         self.client = p.connect(p.GUI if gui else p.DIRECT)
         self._closed = False
         self._time = 0.0

@@ -85,3 +85,14 @@ def test_after_a_fault_every_command_fails_with_it(make_backend):
     backend.start_gripper(Arm.RIGHT, close=True)
     status = backend.command_status(Arm.RIGHT)
     assert status.state is CommandState.FAILED and "not finite" in status.reason
+
+
+def test_gui_without_a_display_is_a_clear_error(monkeypatch):
+    from leobt.backends.pybullet.backend import PyBulletBackend
+    from leobt.backends.registry import BackendError
+    from leobt.catalog import parse_box, parse_object
+    from leobt.scenario import Scenario
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    with pytest.raises(BackendError, match="needs a display"):
+        PyBulletBackend(Scenario(parse_object("PUF-250"), parse_box("314x232x80")), gui=True)
