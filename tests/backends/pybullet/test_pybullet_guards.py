@@ -2,11 +2,15 @@
 
 import numpy as np
 import pybullet as p
+import pytest
 
 from leobt.arms import Arm
 from leobt.backends.base import CommandState
 from leobt.motion import point_to_point
-from leobt.scenario import StartSpec
+from leobt.backends.pybullet.backend import PyBulletBackend
+from leobt.backends.registry import BackendError
+from leobt.catalog import parse_box, parse_object
+from leobt.scenario import Scenario, StartSpec
 
 from pybullet_scenes import finish, move
 
@@ -88,11 +92,6 @@ def test_after_a_fault_every_command_fails_with_it(make_backend):
 
 
 def test_gui_without_a_display_is_a_clear_error(monkeypatch):
-    from leobt.backends.pybullet.backend import PyBulletBackend
-    from leobt.backends.registry import BackendError
-    from leobt.catalog import parse_box, parse_object
-    from leobt.scenario import Scenario
-
     monkeypatch.delenv("DISPLAY", raising=False)
     with pytest.raises(BackendError, match="needs a display"):
         PyBulletBackend(Scenario(parse_object("PUF-250"), parse_box("314x232x80")), gui=True)
