@@ -13,7 +13,7 @@ closing axis with the pads' torsional friction (leobt.backends.mujoco.mjcf, docs
 
 The drive: the gripper is a 0.4 kg body on joints x, y, z, θ (gravity compensated, like an arm
 holding its tool), each driven towards the trajectory by a PD actuator with the trajectory's
-velocity as feed-forward, saturated at 60 N (the PyBullet drive's force limit) and 5 N·m. So a
+velocity as feed-forward, saturated at 60 N and 5 N·m (PyBullet's drive, tuned on its own, is 20 N). So a
 closed gripper sent below the object's surface (Fix) presses on it with at most that force and
 stops there, instead of cutting through it.
 """
