@@ -3,7 +3,9 @@ doc: >
   nearer to P^O, then loop grasp, place, release and (when the other arm is now nearer) change
   the active arm, until no object points are outside the box; the task succeeds when the
   shape difference e has converged to e* = d_O/2. Each cycle ends with the observation that
-  starts the next one (the paper measures e at the beginning of every loop). When nothing is
+  starts the next one (the paper measures e at the beginning of every loop), once two frames
+  0.5 s apart agree that the object is at rest (a stiff tail still creeping after the release
+  would be grasped where it was seen). When nothing is
   left outside, both arms go back to x(t0) (Reset, "needed to visually observe the object")
   and a last observation, with nothing occluding the box, gives the final e.
 defaults:
@@ -34,7 +36,12 @@ root:
                 - retry:
                     name: look
                     attempts: 3
-                    child: observe
+                    child:
+                      sequence:
+                        name: still-look
+                        children:
+                          - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
+                          - observe
                 - choose_active_arm
                 - selector:
                     name: change-if-needed

@@ -3,7 +3,9 @@
 Observe is the paper's visual feedback at the beginning of every loop: a top-view frame, P
 and P^O from perception, the hybrid model with the template (the split s, the
 correspondences, the shape difference e), and e appended to the history (the paper computes
-e only then: arms moving occlude the view).
+e only then: arms moving occlude the view). ObjectAtRest checks, before an observation, that
+the object has stopped moving: a stiff tail that creeps or falls after the release would
+otherwise be grasped where it was seen, not where it is.
 """
 
 from __future__ import annotations
@@ -11,10 +13,13 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import ClassVar
 
+import numpy as np
 from py_trees.common import Access, Status
+from scipy.spatial import cKDTree
 
 from leobt.behaviors.base import Leaf
 from leobt.errors import LeobtError
+from leobt.geometry.correspondence import cumulative_length, point_at_length_to_end
 from leobt.geometry.template import spiral_template
 
 
@@ -84,3 +89,65 @@ class Observe(Leaf):
         )
         self.context.emit(self.name, message)
         return self.succeed(message)
+
+
+class ObjectAtRest(Leaf):
+    """SUCCESS when two frames ``interval_s`` apart (backend clock) see P^O within
+    ``tolerance_m`` (mean distance between the two skeletons, both ways); FAILURE naming the
+    shift when the object moved, RUNNING while it waits for the second frame."""
+
+    def __init__(self, *, name: str, interval_s: float, tolerance_m: float, remap: Mapping[str, str] | None = None) -> None:
+        super().__init__(name=name, remap=remap)
+        self.interval_s = interval_s
+        self.tolerance_m = tolerance_m
+        self.first: np.ndarray | None = None
+        self.first_time_s = 0.0
+
+    def initialise(self) -> None:
+        self.first = None
+
+    def skeleton(self) -> np.ndarray:
+        """P^O in a frame captured now (a LeobtError when perception sees no object)."""
+        from leobt.perception.config import PerceptionConfig
+        from leobt.perception.pipeline import perceive
+
+        assert self.context is not None
+        perception = perceive(self.context.backend.capture(), self.context.backend.box,
+                              self.context.perception_config or PerceptionConfig())
+        if not perception.ok:
+            raise LeobtError(f"perception: {perception.reason}")
+        return np.asarray(perception.skeleton, dtype=float)
+
+    def update(self) -> Status:
+        assert self.context is not None
+        clock = self.context.backend.time
+        try:
+            if self.first is None:
+                self.first, self.first_time_s = self.skeleton(), clock()
+                return Status.RUNNING
+            if clock() < self.first_time_s + self.interval_s - 1e-9:
+                return Status.RUNNING
+            second = self.skeleton()
+        except LeobtError as error:
+            return self.fail(str(error))
+        shift = skeleton_shift(self.first, second)
+        elapsed = clock() - self.first_time_s
+        if shift > self.tolerance_m:
+            return self.fail(f"object moving: P^O moved {shift * 1e3:.1f} mm in {elapsed:.2f} s")
+        return self.succeed(f"object at rest: P^O moved {shift * 1e3:.1f} mm in {elapsed:.2f} s")
+
+
+def skeleton_shift(first: np.ndarray, second: np.ndarray, step_m: float = 0.001) -> float:
+    """The mean distance from each skeleton's points to the other's centre line (sampled
+    every ``step_m``, so the skeletons' own spacing does not count), the larger of the two;
+    an empty skeleton (nothing outside) has not moved from another empty one."""
+    if len(first) < 2 or len(second) < 2:
+        return 0.0 if len(first) == len(second) else float("inf")
+
+    def dense(skeleton: np.ndarray) -> np.ndarray:
+        length = float(cumulative_length(skeleton)[-1])
+        return point_at_length_to_end(skeleton, np.linspace(0.0, length, max(int(length / step_m), 2)))
+
+    one_way = cKDTree(dense(second)).query(first)[0].mean()
+    other_way = cKDTree(dense(first)).query(second)[0].mean()
+    return float(max(one_way, other_way))

@@ -4,7 +4,8 @@
   the active arm's side, beyond the part already packed;
 - p^G = p̂_k, the grasping point: its arc-length correspondence on the skeleton P^O;
 - p^F, the fixing point: of the two template points about δ_f from p^L (one before it, one
-  after it along the template), the one on the assistant arm's side of p^L.
+  after it along the template), the one on the assistant arm's side of p^L; leobt takes δ_f
+  as a lower bound (below).
 
 Where the paper is silent leobt decides, and says so here:
 - "beyond the packed part" means at least ``min_advance_m`` of arc past the split point p*_s,
@@ -23,8 +24,24 @@ Where the paper is silent leobt decides, and says so here:
 - except in the first cycle (less than ``min_advance_m`` packed): a stiff object held by its
   far end cannot be laid along the template from outside the box, so the first cycle always
   takes the first crossing, which drags the first end into the box, however short the tail;
-- when both or neither p^F candidates lie on the assistant's side, the one before p^L (on the
-  part already placed) is taken;
+- p^F is chosen by the lever: a stiff rod leaves the floor near p^L and its tail beyond is a
+  cantilever whose weight turns the placed part about that floor contact; the assistant's
+  press holds it by friction, so the further p^F is from p^L the smaller the force it needs
+  (PEF-600 in 270x207x80 on MuJoCo: jaws 36 mm past where the rod rose let the placed part
+  slide out ~3 s after the release; 96 mm past held it). p^F is the point of this cycle's
+  placed part (p*_s up to p^L, at least half a jaw's length of arc from p*_1, so the closed
+  jaws press on the object and not past its first end) on the assistant's side of p^L that
+  is farthest from p^L, at least δ_f and at most ``fixing_reach_m`` from it (the assistant's
+  reach over the box); with no such point (a short placed part), or ``fixing_reach_m`` ≤ δ_f
+  (the default), the paper's rule above. The lever's choice is opt-in: with 0.2 m on MuJoCo
+  (270x207x80) it holds PEF-600's placed part (seeds 0, 1: no slip, cycle 2 reaches its
+  Close) but PEF-972's tail then rises out of the camera's view after cycle 1 (its look
+  fails), where the paper's p^F gets it to cycle 2. p^F's pose is inset from the walls as p^L's is (below), with the
+  closed gripper's footprint (fingers together: a finger's thickness across the jaws): the
+  lever's point can be near the first end, in a corner, where the jaws' ends would otherwise
+  touch the end wall (3.1 mm into the +x wall, PEF-600 on MuJoCo);
+- when both or neither of the paper's p^F candidates lie on the assistant's side, the one
+  before p^L (on the part already placed) is taken;
 - the placing pose is inset from the box's inner walls: the template lays the outer loop's
   centre line d_O/2 from a wall, but the active arm places the object still holding it, with
   a finger on each side, so a finger would have to sit inside the wall. p^L's pose is moved
@@ -55,7 +72,8 @@ from leobt.geometry.template import Template
 class ReferenceParameters:
     """δ_l, δ_f (paper values for PEF-972: 50 mm and 100 mm), the minimum advance per cycle,
     the placing gripper's clearance from the walls, how far from the object's end the last
-    grasp closes, and the gripper's finger thickness and jaw length (its footprint)."""
+    grasp closes, the gripper's finger thickness and jaw length (its footprint), and the
+    farthest p^F may be from p^L."""
 
     delta_l_m: float = 0.050
     delta_f_m: float = 0.100
@@ -64,6 +82,7 @@ class ReferenceParameters:
     end_margin_m: float = 0.03
     finger_thickness_m: float = 0.008
     jaw_length_m: float = 0.030
+    fixing_reach_m: float = 0.0  # ≤ δ_f: the paper's p^F (the lever's choice is opt-in, see above)
 
 
 @dataclass(frozen=True)
@@ -119,23 +138,33 @@ def placing_index(template: Template, s: int, active: Arm, params: ReferencePara
     return end
 
 
-def fixing_index(template: Template, k: int, active: Arm, delta_f_m: float) -> int:
-    """Index of p^F: the δ_f candidate before or after p^L on the assistant's side of p^L."""
+def fixing_index(template: Template, s: int, k: int, active: Arm, params: ReferenceParameters) -> int:
+    """Index of p^F: by the lever, the farthest point of the placed part p*_s..p^L from p^L
+    (δ_f to ``fixing_reach_m``) on the assistant's side; else the paper's δ_f candidate."""
     distance = np.linalg.norm(template.points[:, :2] - template.points[k, :2], axis=1)
-    before = np.nonzero((distance >= delta_f_m) & (np.arange(template.count) < k))[0]
-    after = np.nonzero((distance >= delta_f_m) & (np.arange(template.count) > k))[0]
+    index = np.arange(template.count)
+    assistant_side = (template.points[:, 0] - template.points[k, 0]) * active.other.side > 0
+    placed = (index >= s) & (index < k) & (template.arclength >= params.jaw_length_m / 2 - 1e-9)
+    lever = np.nonzero(placed & assistant_side & (distance >= params.delta_f_m)
+                       & (distance <= params.fixing_reach_m))[0]
+    if len(lever):
+        return int(lever[np.argmax(distance[lever])])
+    before = np.nonzero((distance >= params.delta_f_m) & (index < k))[0]
+    after = np.nonzero((distance >= params.delta_f_m) & (index > k))[0]
     candidates = ([int(before[-1])] if len(before) else []) + ([int(after[0])] if len(after) else [])
     if not candidates:
         return 0
-    assistant_side = active.other.side
-    on_side = [c for c in candidates if (template.points[c, 0] - template.points[k, 0]) * assistant_side > 0]
+    on_side = [c for c in candidates if assistant_side[c]]
     return on_side[0] if len(on_side) == 1 else candidates[0]
 
 
-def inset_from_walls(point: np.ndarray, theta: float, template: Template, params: ReferenceParameters) -> np.ndarray:
+def inset_from_walls(
+    point: np.ndarray, theta: float, template: Template, params: ReferenceParameters, closed: bool = False
+) -> np.ndarray:
     """The point moved (per axis) so the gripper's footprint at yaw θ keeps the clearance from
-    the box's inner walls (and the centre line at least d_O/2 from them)."""
-    across = template.leo.width_m / 2 + params.finger_thickness_m  # a finger's outer face
+    the box's inner walls (and the centre line at least d_O/2 from them); ``closed``: the
+    fingers together (the assistant's press), not on each side of the object."""
+    across = params.finger_thickness_m if closed else template.leo.width_m / 2 + params.finger_thickness_m
     along = params.jaw_length_m / 2
     c, s = abs(np.cos(theta)), abs(np.sin(theta))
     reach = np.array([along * c + across * s, along * s + across * c]) + params.wall_clearance_m
@@ -163,7 +192,7 @@ def reference_points(
     if _nothing_packed(template, s, params) and _nearer_first_end_last(skeleton, template):
         skeleton = skeleton[::-1]
     k = placing_index(template, s, active, params)
-    f = fixing_index(template, k, active, params.delta_f_m)
+    f = fixing_index(template, s, k, active, params)
     frames = template_frames(template.points)
     # p̂_k: clamp to the skeleton's length so a slightly short estimate still gives a grasp.
     length_to_end = min(float(template.length_to_end[k]), float(cumulative_length(skeleton)[-1]))
@@ -173,13 +202,14 @@ def reference_points(
     grasp_yaw = _yaw_at(object_frames(skeleton), g)
     placing_yaw = _yaw_at(frames, k)
     p_l = inset_from_walls(template.points[k], placing_yaw, template, params)
-    p_f = template.points[f]
+    fixing_yaw = _yaw_at(frames, f)
+    p_f = inset_from_walls(template.points[f], fixing_yaw, template, params, closed=True)
     return ReferencePoints(
         k=k,
         f=f,
         placing=Pose4(p_l[0], p_l[1], p_l[2], placing_yaw),
         grasping=Pose4(p_g[0], p_g[1], p_g[2], grasp_yaw),
-        fixing=Pose4(p_f[0], p_f[1], p_f[2], _yaw_at(frames, f)),
+        fixing=Pose4(p_f[0], p_f[1], p_f[2], fixing_yaw),
         active=active,
         is_end=k == end_index(template, params.end_margin_m),
     )

@@ -16,7 +16,7 @@ from leobt.behaviors.cycle import NextCycle
 from leobt.behaviors.gripper import Gripper
 from leobt.behaviors.loop import LoopUntil
 from leobt.behaviors.motion import Approach, Fix, Hover, Leave, Reset
-from leobt.behaviors.observe import BuildTemplate, Observe
+from leobt.behaviors.observe import BuildTemplate, ObjectAtRest, Observe
 from leobt.behaviors.references import PlanReferences
 from leobt.behaviors.roles import ActiveIsNearest, ChooseActiveArm, SwapRoles
 from leobt.behaviors.timeout import Timeout
@@ -244,6 +244,14 @@ register(NodeType(
     (), _leaf(Observe), keys=tuple(Observe.KEYS), needs=frozenset({Capability.CAMERA}),
 ))
 register(NodeType(
+    "object_at_rest", "condition", "SUCCESS when two frames a short time apart see P^O in the same place; FAILURE naming how far it moved.",
+    (
+        Param("interval_s", "number", "time between the two frames (backend clock)", 0.5, minimum=0.0, maximum=10.0, unit="s"),
+        Param("tolerance_m", "number", "largest mean shift of P^O between the frames still counted as at rest", 0.003, minimum=0.0, exclusive_minimum=True, maximum=0.1, unit="m"),
+    ),
+    _leaf(ObjectAtRest), keys=tuple(ObjectAtRest.KEYS), needs=frozenset({Capability.CAMERA}),
+))
+register(NodeType(
     "choose_active_arm", "action", "Write the arm nearer to P^O to /nearest; on the first call also set /active and /assistant.",
     (), _leaf(ChooseActiveArm), keys=tuple(ChooseActiveArm.KEYS),
 ))
@@ -265,6 +273,7 @@ register(NodeType(
         Param("end_margin_m", "number", "the last cycle grasps and places the object this far from its end", 0.03, minimum=0.0, maximum=0.5, unit="m"),
         Param("finger_thickness_m", "number", "a finger's thickness: its outer face is d_O/2 + this from the held centre line", 0.008, minimum=0.0, maximum=0.1, unit="m"),
         Param("jaw_length_m", "number", "the jaws' length along the held object (the footprint turned by the gripper's yaw)", 0.03, minimum=0.0, maximum=0.3, unit="m"),
+        Param("fixing_reach_m", "number", "p^F by the lever: the placed point farthest from p^L within this distance (≤ δ_f, the default: the paper's p^F, δ_f from p^L)", 0.0, minimum=0.0, maximum=1.0, unit="m"),
     ),
     _leaf(PlanReferences), keys=tuple(PlanReferences.KEYS),
 ))

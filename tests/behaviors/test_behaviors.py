@@ -92,13 +92,15 @@ def test_change_fixes_with_the_active_arm_resets_the_assistant_and_swaps_roles(s
 
 def frames(scenario) -> list:
     """Top views of: the rod straight beside the box; half packed along the Spiral, the rest
-    leaving over the +x wall towards the Right arm; fully packed along the Spiral (e = e*)."""
+    leaving over the +x wall towards the Right arm; fully packed along the Spiral (e = e*).
+    Each look after a cycle sees its view three times (object_at_rest's two frames, then
+    observe's), each with its own noise."""
     template = spiral_template(scenario.box, scenario.leo)
     camera, section, d = scenario.camera, scenario.leo.section, scenario.leo.width_m
     half = template.points[template.arclength <= 0.5]
     tail = np.column_stack([np.linspace(half[-1, 0], 0.5, 40), np.full(40, half[-1, 1])])
     leaving = drape_over_rim(np.vstack([half[:, :2], tail[1:]]), scenario.box, d)
-    rods = [scenario.start_centreline(100), leaving, template.points]
+    rods = [scenario.start_centreline(100)] + [leaving] * 3 + [template.points] * 3
     shape = (camera.height, camera.width)
     return [render(camera.K, camera.T_box_camera, shape, [Rod(r, section)], box=scenario.box, seed=k) for k, r in enumerate(rods)]
 
@@ -114,7 +116,9 @@ def test_pack_loops_the_four_behaviors_until_nothing_is_outside_and_e_converges(
     # then both arms leave the view (Right, active, resets; Left, pressing, leaves, opens, resets)
     clear_view = [motion(R), motion(L), gripper(L, "open"), motion(L)]
     assert calls == GRASP + PLACE + RELEASE + CHANGE + swapped + clear_view
-    assert backend.captures == 4  # before each cycle, after the last one, and with the view clear
+    # before each cycle, after the last one (each look after a cycle: two at-rest frames and the
+    # observation), and with the view clear
+    assert backend.captures == 1 + 3 + 3 + 1
     assert Blackboard.get("/cycle") == 2
     history_e = Blackboard.get("/history")
     assert [round(d.s / d.m, 1) for d in history_e][0] == 0.0 and history_e[-1].s == history_e[-1].m

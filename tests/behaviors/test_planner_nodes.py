@@ -104,3 +104,26 @@ def test_a_failed_perception_is_retried_then_fails_with_its_reason(scenario, tmp
     assert [h["retry"] for h in history] == ["RUNNING", "FAILURE"]
     assert backend.captures == 2
     assert tree.root.children[0].feedback_message.startswith("perception: no valid depth")
+
+
+def rod_frames(scenario, shifts_y_m: list[float]) -> list:
+    """Top views of a straight rod beside the box, moved by each shift across its axis (own noise each)."""
+    from leobt.perception.synthetic import Rod, render
+
+    camera, shape = scenario.camera, (scenario.camera.height, scenario.camera.width)
+    rod = np.column_stack([np.linspace(-0.15, -0.55, 60), np.full(60, -0.2), np.full(60, scenario.leo.width_m / 2)])
+    return [render(camera.K, camera.T_box_camera, shape, [Rod(rod + [0.0, dy, 0.0], scenario.leo.section)],
+                   box=scenario.box, seed=k) for k, dy in enumerate(shifts_y_m)]
+
+
+@pytest.mark.parametrize(("shift_m", "status"), [(0.0, "SUCCESS"), (0.02, "FAILURE")])
+def test_object_at_rest_compares_two_frames_an_interval_apart(scenario, tmp_path, shift_m, status):
+    backend = ScriptedBackend(scenario, frames=rod_frames(scenario, [0.0, shift_m]))
+    tree = tree_from_yaml("root:\n  object_at_rest: {interval_s: 0.5, tolerance_m: 0.005}\n", tmp_path, backend)
+    history = run_ticks(tree, backend, 6)  # 0.1 s a tick: the second frame at t = 0.5 s
+    assert [h["object_at_rest"] for h in history[:5]] == ["RUNNING"] * 5
+    assert history[5]["object_at_rest"] == status
+    assert backend.captures == 2
+    if status == "FAILURE":  # the mean shift is the rod's move across its axis
+        moved_mm = float(tree.root.feedback_message.split("moved ")[1].split(" mm")[0])
+        assert moved_mm == pytest.approx(shift_m * 1e3, abs=3.0)

@@ -26,12 +26,31 @@ def test_placing_point_is_delta_l_from_j_b_on_the_active_side(arm):
     assert abs(abs(refs.placing.x) - PARAMS.delta_l_m) <= template.spacing_m
 
 
-def test_fixing_point_is_delta_f_from_the_placing_point_on_the_assistant_side():
+def test_paper_fixing_point_is_delta_f_from_the_placing_point_on_the_assistant_side():
     template = spiral_template(BOX, PEF, points=150)
-    refs = reference_points(template, 0, straight_skeleton(PEF.length_m), Arm.LEFT, PARAMS)
+    paper = ReferenceParameters(delta_l_m=0.05, delta_f_m=0.10)  # fixing_reach_m ≤ δ_f: the paper's rule
+    refs = reference_points(template, 0, straight_skeleton(PEF.length_m), Arm.LEFT, paper)
     distance = np.hypot(refs.fixing.x - refs.placing.x, refs.fixing.y - refs.placing.y)
-    assert distance == pytest.approx(PARAMS.delta_f_m, abs=template.spacing_m)
+    assert distance == pytest.approx(paper.delta_f_m, abs=template.spacing_m)
     assert refs.fixing.x > refs.placing.x  # the assistant (Right) side
+
+
+@pytest.mark.parametrize("arm", [Arm.LEFT, Arm.RIGHT])
+def test_fixing_point_by_the_lever_is_the_farthest_placed_point_within_reach(arm):
+    template = spiral_template(BOX, PEF, points=150)
+    params = ReferenceParameters(delta_l_m=0.05, delta_f_m=0.10, fixing_reach_m=0.20)
+    s = 0 if arm is Arm.LEFT else reference_points(template, 0, straight_skeleton(PEF.length_m), Arm.LEFT, params).k + 1
+    refs = reference_points(template, s, straight_skeleton(PEF.length_m), arm, params)
+    placed = np.arange(s, refs.k)
+    assert refs.f in placed
+    to_placing = np.linalg.norm(template.points[:, :2] - template.points[refs.k, :2], axis=1)
+    assert params.delta_f_m <= to_placing[refs.f] <= params.fixing_reach_m
+    assert (template.points[refs.f, 0] - template.points[refs.k, 0]) * arm.other.side > 0
+    assert template.arclength[refs.f] >= params.jaw_length_m / 2
+    within = placed[(to_placing[placed] <= params.fixing_reach_m) & (template.arclength[placed] >= params.jaw_length_m / 2)
+                    & ((template.points[placed, 0] - template.points[refs.k, 0]) * arm.other.side > 0)]
+    assert to_placing[refs.f] == pytest.approx(to_placing[within].max())
+    assert to_placing[refs.f] > params.delta_f_m + template.spacing_m  # a longer lever than the paper's p^F
 
 
 def test_grasping_point_has_the_same_length_to_the_end_as_the_placing_point():
@@ -90,6 +109,18 @@ def test_the_inset_keeps_the_turned_gripper_footprint_clear_of_every_wall(theta_
     gap_to_walls = np.array([BOX.length_m / 2, BOX.width_m / 2]) - np.abs(corners).max(axis=0)
     # Both axes are clipped at the corner, and with these sizes every yaw reaches farther than d_O/2.
     assert gap_to_walls == pytest.approx([PARAMS.wall_clearance_m] * 2, abs=1e-9)
+
+
+def test_the_closed_press_keeps_the_centre_line_along_a_wall_and_its_jaws_clear_of_the_end_wall():
+    # The assistant presses with its fingers together: on the outer loop along the −y wall its
+    # point stays on the centre line (d_O/2 from the wall), only the jaws' ends are kept from +x.
+    template = spiral_template(BOX, PEF, points=150)
+    corner = np.array([BOX.length_m / 2, -BOX.width_m / 2 + PEF.width_m / 2, PEF.width_m / 2])
+    inset = inset_from_walls(corner, 0.0, template, PARAMS, closed=True)
+    assert inset[1] == pytest.approx(corner[1])
+    assert BOX.length_m / 2 - (inset[0] + PARAMS.jaw_length_m / 2) == pytest.approx(PARAMS.wall_clearance_m)
+    open_inset = inset_from_walls(corner, 0.0, template, PARAMS)
+    assert open_inset[1] > corner[1] + PARAMS.finger_thickness_m  # open fingers straddle the rod: moved off the wall
 
 
 def test_the_last_cycle_grasps_end_margin_before_the_end():

@@ -53,8 +53,9 @@ def test_a_backend_without_a_camera_is_refused_naming_the_node():
     with pytest.raises(CapabilityError) as caught:
         check_capabilities(spec, {Capability.MOTION, Capability.GRIPPER}, "backend 'blind'")
     lines = str(caught.value).splitlines()
-    assert len(lines) == 3  # the three observe nodes: first look, each cycle's look, final look
-    assert all("observe" in line and "needs camera, which backend 'blind' lacks" in line and "pack.yaml:" in line for line in lines)
+    # the three observe nodes (first look, each cycle's look, final look) and the look's object_at_rest
+    assert len(lines) == 4
+    assert all(("observe" in line or "object_at_rest" in line) and "needs camera, which backend 'blind' lacks" in line and "pack.yaml:" in line for line in lines)
 
 
 def test_the_schema_refuses_what_the_loader_refuses():
