@@ -32,7 +32,8 @@ def motion(arm: Arm) -> tuple:
 
 GRASP = [gripper(L, "open"), motion(L), gripper(L, "open"), motion(L), gripper(L, "close"), motion(L)]
 PLACE = [gripper(L, "close"), motion(L), gripper(L, "close"), motion(L)]
-RELEASE = [gripper(R, "close"), motion(R), gripper(R, "close"), motion(R), gripper(L, "open"), motion(L)]
+RELEASE = [gripper(R, "close"), motion(R), gripper(R, "close"), motion(R), gripper(R, "close"), motion(R),
+           gripper(L, "open"), motion(L)]
 CHANGE = [gripper(L, "close"), motion(L), gripper(R, "close"), motion(R), gripper(R, "open"), motion(R)]
 
 
@@ -62,10 +63,11 @@ def test_grasp_place_release_are_the_papers_movements_in_order(scenario, tmp_pat
     history = run_until_done(tree, backend)
     assert history[-1]["cycle"] == "SUCCESS"
     assert backend.calls == GRASP + PLACE + RELEASE
-    # Left placed the object at p^L and left to z(t0); Right presses at p^F, on the centre line z*
+    # Left placed the object at p^L and left to z(t0); Right presses at p^F, 6 mm below the
+    # centre line z* (release.yaml's Fix)
     left, right = backend.pose(L), backend.pose(R)
     assert (left.x, left.y, left.z) == pytest.approx((planned.placing.x, planned.placing.y, backend.home_pose(L).z))
-    assert right.as_array()[:3] == pytest.approx(planned.fixing.position)
+    assert right.as_array()[:3] == pytest.approx(planned.fixing.position - [0.0, 0.0, 0.006])
     assert backend.gripper_closed(R) and not backend.gripper_closed(L)
 
 
