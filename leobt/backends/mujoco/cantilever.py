@@ -9,27 +9,18 @@ from __future__ import annotations
 
 import time
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import mujoco
 import numpy as np
 
 from leobt.backends.mujoco.mjcf import add_rod_chain, rod_body
 from leobt.backends.mujoco.options import MuJoCoOptions
+from leobt.backends.sim.cantilever import CLAMP_HEIGHT_M, CantileverResult
 from leobt.backends.sim.rod import GRAVITY_M_S2, RodDiscretization
 from leobt.catalog import LEO
 
-CLAMP_HEIGHT_M = 1.0
 REST_SPEED_M_S = 1e-6
-
-
-@dataclass(frozen=True)
-class CantileverResult:
-    """The tip's droop below the clamp (m), the simulated time to rest and the real-time factor."""
-
-    droop_m: float
-    settle_s: float
-    real_time_factor: float
 
 
 def cantilever_xml(leo: LEO, options: MuJoCoOptions) -> tuple[str, RodDiscretization]:

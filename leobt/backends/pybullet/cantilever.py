@@ -11,7 +11,7 @@ tip droop is read once every segment moves slower than REST_SPEED_M_S.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 import pybullet as p
@@ -19,20 +19,11 @@ import pybullet as p
 from leobt.backends.pybullet.chain import RodChain
 from leobt.backends.pybullet.options import PyBulletOptions
 from leobt.backends.pybullet.softbody import SoftRod
+from leobt.backends.sim.cantilever import CLAMP_HEIGHT_M, CantileverResult
 from leobt.backends.sim.rod import GRAVITY_M_S2, RodDiscretization
 from leobt.catalog import LEO
 
-CLAMP_HEIGHT_M = 1.0
 REST_SPEED_M_S = 1e-4
-
-
-@dataclass(frozen=True)
-class CantileverResult:
-    """The tip's droop below the clamp (m), the simulated time to rest and the real-time factor."""
-
-    droop_m: float
-    settle_s: float
-    real_time_factor: float
 
 
 def rod_cantilever(leo: LEO, options: PyBulletOptions | None = None, max_time_s: float = 20.0) -> CantileverResult:

@@ -107,9 +107,14 @@ def check_speed(velocities: np.ndarray, limits: GuardLimits, angular: np.ndarray
     return None
 
 
+def _tolerance(radius_m: float, limits: GuardLimits) -> float:
+    """How deep the object's surface may go into the table or a wall: half its radius by default."""
+    return radius_m / 2 if limits.penetration_m is None else limits.penetration_m
+
+
 def check_table(nodes: np.ndarray, radius_m: float, table: TableSpec, limits: GuardLimits) -> str | None:
     """A message when the object's surface is deeper than the tolerance into the table top z = 0."""
-    tolerance = radius_m / 2 if limits.penetration_m is None else limits.penetration_m
+    tolerance = _tolerance(radius_m, limits)
     points, radii = surface_samples(nodes, radius_m)
     c, s = math.cos(table.yaw_rad), math.sin(table.yaw_rad)
     relative = points[:, :2] - np.asarray(table.center_xy_m)
@@ -127,7 +132,7 @@ def check_table(nodes: np.ndarray, radius_m: float, table: TableSpec, limits: Gu
 
 def check_walls(nodes: np.ndarray, radius_m: float, walls: tuple[Slab, ...], limits: GuardLimits) -> str | None:
     """A message when the object's surface is deeper than the tolerance into a box wall."""
-    tolerance = radius_m / 2 if limits.penetration_m is None else limits.penetration_m
+    tolerance = _tolerance(radius_m, limits)
     points, radii = surface_samples(nodes, radius_m)
     for wall in walls:
         outside = np.maximum(np.maximum(wall.lower - points, points - wall.upper), 0.0)
