@@ -1,6 +1,6 @@
 """Perception: from a top-view depth frame to the hybrid geometric model (paper, Online 3D Vision).
 
-Plain numpy/scipy/open3d; knows nothing of simulators or robots.
+Plain numpy/scipy; knows nothing of simulators or robots.
 """
 
 from leobt.perception.config import PerceptionConfig

@@ -13,13 +13,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import open3d as o3d
 from scipy.ndimage import maximum_filter
 
 from leobt.catalog import Box
 from leobt.perception.ceiling import above_object
 from leobt.perception.config import PerceptionConfig
 from leobt.perception.frame import DepthFrame
+from leobt.perception.plane import ransac_plane
 
 
 @dataclass(frozen=True)
@@ -68,13 +68,13 @@ def fit_table_plane(frame: DepthFrame, valid: np.ndarray, box: Box, config: Perc
     near = (np.abs(points[:, 2]) < config.plane_window_m) & _beside_box(points, box, config.wall_thickness_m + 0.02)
     if np.count_nonzero(near) < 50:
         return None
-    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points[near]))
-    o3d.utility.random.seed(0)
-    model, inliers = cloud.segment_plane(config.plane_threshold_m, 3, 40)
-    plane = np.asarray(model, dtype=float)
-    plane /= np.linalg.norm(plane[:3]) * np.sign(plane[2] or 1.0)
+    found = ransac_plane(points[near], config.plane_threshold_m, 40)
+    if found is None:
+        return None
+    plane, inliers = found
+    plane *= np.sign(plane[2] or 1.0)
     tilt = np.degrees(np.arccos(np.clip(plane[2], -1, 1)))
-    if tilt > config.plane_max_tilt_deg or len(inliers) < 0.3 * np.count_nonzero(near):
+    if tilt > config.plane_max_tilt_deg or np.count_nonzero(inliers) < 0.3 * np.count_nonzero(near):
         return None
     return plane
 
