@@ -8,5 +8,5 @@ root:
     name: grasp
     children:
       - movement: {arm: active, gripper: open, primitive: hover, target: grasp}
-      - movement: {arm: active, gripper: open, primitive: approach, target: grasp}
+      - movement: {arm: active, gripper: open, primitive: approach, target: grasp, depth_m: 0.015}
       - movement: {arm: active, gripper: close, hold: true, primitive: leave, rise: below_rim}

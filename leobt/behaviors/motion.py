@@ -5,10 +5,13 @@ starts it; the node is RUNNING until the backend reports it complete. The comman
 
 - Hover: Δh above a reference, following the object's curve P^O (grasp) or the template P*
   (place, fix) rather than a straight line at constant height: u = [x*, y*, z* + Δh, θ*].
+  Carrying the object to p^L, θ turns with the template's heading (the held tangent follows
+  the template round the box's ends, up to a half turn), not the jaws' shorter way;
   It joins the curve at the point nearest to the arm (the paper's rule), except towards p^F:
   the assistant joins the template beyond p^F (seen from p^L), so it never follows the
   template over the active arm standing at p^L;
-- Approach: to z* of a reference (the object's centre line), at the current x, y, θ;
+- Approach: to z* of a reference (the object's centre line), at the current x, y, θ
+  (optionally deeper where the object is in the air, so the jaws enclose it);
 - Fix: to the object's surface z* + Δf, pressing it: u = [x, y, z* + Δf, θ];
 - Leave: back to the initial height: u = [x, y, z(t0), θ] (optionally only from below the rim);
 - Reset: back to the initial pose x(t0): up first, across, then down.
@@ -26,6 +29,7 @@ import numpy as np
 from py_trees.common import Access
 
 from leobt.arms import Arm
+from leobt.catalog import Box
 from leobt.behaviors.base import InputError
 from leobt.behaviors.command import ROLE_KEYS, ArmCommand
 from leobt.geometry.pose import Pose4
@@ -92,7 +96,9 @@ class Hover(EndEffectorMotion):
 
     def plan(self, arm: Arm, current: Pose4) -> Trajectory:
         curve, index, entry = self.curve(current)
-        yaw = self.reference(self.target).theta
+        yaw: float | np.ndarray = self.reference(self.target).theta
+        if self.target == "place" and self.backend.holding(arm):
+            yaw = self.read("/refs").carried_yaws(self.read("/model").template)
         return hover_follow(
             current.as_array(), curve, index, self.delta_h_m, self.backend.box, yaw, self.backend.motion_limits,
             entry_index=entry,
@@ -100,16 +106,29 @@ class Hover(EndEffectorMotion):
 
 
 class Approach(EndEffectorMotion):
-    """a2 Approach: descend to z* (the height of the object's centre line at the reference)."""
+    """a2 Approach: descend to z* (the height of the object's centre line at the reference);
+    with ``depth_m``, that much further where there is room: an object in the air (a stiff
+    tail over the rim) is seen from above only, and z* of a sloped rod reads up to ~17 mm
+    high, which leaves its centre line below the jaws. Never lower than a centre line lying
+    on the floor (d_O/2) or, near or beyond a wall, on the rim (h_B + d_O/2)."""
 
     PRIMITIVE = "approach"
 
-    def __init__(self, *, name: str, arm: str, target: str, remap: Mapping[str, str] | None = None) -> None:
+    def __init__(self, *, name: str, arm: str, target: str, depth_m: float = 0.0, remap: Mapping[str, str] | None = None) -> None:
         super().__init__(name=name, arm=arm, remap=remap)
         self.target = target
+        self.depth_m = depth_m
 
     def plan(self, arm: Arm, current: Pose4) -> Trajectory:
-        return vertical_move(current.as_array(), self.reference(self.target).z, self.backend.motion_limits)
+        reference = self.reference(self.target)
+        z = reference.z
+        if self.depth_m > 0:
+            z = min(z, max(z - self.depth_m, lowest_centre_line(reference, self.backend.box, self.width_m())))
+        return vertical_move(current.as_array(), z, self.backend.motion_limits)
+
+    def width_m(self) -> float:
+        assert self.context is not None, "setup() gives the node its context"
+        return self.context.scenario.leo.width_m
 
 
 class Fix(EndEffectorMotion):
@@ -158,6 +177,14 @@ class Reset(EndEffectorMotion):
     def plan(self, arm: Arm, current: Pose4) -> Trajectory:
         path = reset_waypoints(current.as_array(), self.backend.home_pose(arm).as_array(), self.backend.box)
         return through_waypoints(path, self.backend.motion_limits)
+
+
+def lowest_centre_line(reference: Pose4, box: Box, width_m: float) -> float:
+    """The lowest the object's centre line can be at a reference's x, y: lying on the floor,
+    or on the rim when the point is within d_O of a wall's inner face or beyond it."""
+    inner = np.array([box.length_m / 2, box.width_m / 2]) - width_m
+    on_floor = bool(np.all(np.abs(reference.position[:2]) < inner))
+    return width_m / 2 + (0.0 if on_floor else box.height_m)
 
 
 def fixing_entry(template: np.ndarray, k: int, f: int, position: np.ndarray) -> int:

@@ -13,7 +13,8 @@ from leobt.geometry.reference_points import ReferenceParameters, reference_point
 
 
 class PlanReferences(Leaf):
-    """/refs from the hybrid /model (P*, its split s and P^O) and the /active arm."""
+    """/refs from the hybrid /model (P*, its split s and P^O), the /active arm and the last
+    cycle's /refs (each cycle's p^L advances from the previous one)."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {
         "/model": Access.READ,
@@ -46,7 +47,9 @@ class PlanReferences(Leaf):
     def update(self) -> Status:
         try:
             model, active = self.read("/model"), self.read("/active")
-            refs = reference_points(model.template, model.s, model.skeleton, active, self.parameters)
+            previous = self.read_optional("/refs")
+            previous_k = previous.k if previous is not None else None
+            refs = reference_points(model.template, model.s, model.skeleton, active, self.parameters, previous_k)
         except (LeobtError, ValueError) as error:
             return self.fail(f"reference points: {error}")
         self.write("/refs", refs)

@@ -8,8 +8,11 @@
   as a lower bound (below).
 
 Where the paper is silent leobt decides, and says so here:
-- "beyond the packed part" means at least ``min_advance_m`` of arc past the split point p*_s,
-  so that each cycle folds the object around a new semicircle (with the paper's δ_l = 50 mm
+- "beyond the packed part" means past the split point p*_s and at least ``min_advance_m`` of
+  arc past the last cycle's p^L (past p*_s in the first cycle), so that each cycle folds the
+  object around a new semicircle; the advance is not counted from p*_s, because P over-reads
+  s whenever the object rises over the box (PEF-972 after cycle 1: s = 45 where p^L was
+  p*_29, and p*_64, 124 mm past p*_45, was skipped for the end) (with the paper's δ_l = 50 mm
   for PEF-972 in 270x207x80 with M = 150 this picks k = 28, 63, 110 (0-based), where the paper
   reports k = 26, 64, 110 for its three cycles; leobt then needs a fourth cycle for the last
   254 mm, which the paper's third cycle packs without saying how);
@@ -49,8 +52,10 @@ Where the paper is silent leobt decides, and says so here:
   wall: the fingers' outer faces (d_O/2 + ``finger_thickness_m`` from the centre line, across
   the jaws) and the jaws' ends (``jaw_length_m``/2 along them) turned by θ, so a wall along x
   needs (d_O/2 + t)·|cos θ| + (ℓ/2)·|sin θ| + clearance, and never less than d_O/2 (8 mm
-  fingers and 30 mm jaws in the simulated grippers: d_O/2 + 14 mm when the jaws lie along the
-  wall). A real gripper has the same problem; after the release the foam relaxes towards the
+  fingers and 30 mm jaws in the simulated grippers: d_O/2 + 20 mm when the jaws lie along the
+  wall). The clearance is 12 mm: a stiff rod bent round a box end pushes the gripper holding
+  it 4-7 mm outwards (PEF-972's cycle 2 on MuJoCo put a finger 3.5 mm into the +y wall with
+  6 mm; 12 mm costs PUF-250 and SCF-250 1.2-2.2 mm of e). A real gripper has the same problem; after the release the foam relaxes towards the
   wall (the report's similarity and e say what the inset costs). p^L's index k and the
   template itself are unchanged.
 """
@@ -71,14 +76,15 @@ from leobt.geometry.template import Template
 @dataclass(frozen=True)
 class ReferenceParameters:
     """δ_l, δ_f (paper values for PEF-972: 50 mm and 100 mm), the minimum advance per cycle,
-    the placing gripper's clearance from the walls, how far from the object's end the last
+    the placing gripper's and the press's clearances from the walls, how far from the object's end the last
     grasp closes, the gripper's finger thickness and jaw length (its footprint), and the
     farthest p^F may be from p^L."""
 
     delta_l_m: float = 0.050
     delta_f_m: float = 0.100
     min_advance_m: float = 0.150
-    wall_clearance_m: float = 0.006
+    wall_clearance_m: float = 0.012
+    press_clearance_m: float = 0.006  # the assistant's closed press: nothing pushes it outwards
     end_margin_m: float = 0.03
     finger_thickness_m: float = 0.008
     jaw_length_m: float = 0.030
@@ -96,6 +102,17 @@ class ReferencePoints:
     fixing: Pose4  # x* at p^F, from {F}
     active: Arm
     is_end: bool  # p^L is the template's last point: this cycle places the object's end
+    grasp_heading: float = 0.0  # P^O's tangent at p^G towards the free end (rad, full turn)
+
+    def carried_yaws(self, template: Template) -> np.ndarray:
+        """θ per template point for carrying the object held at p^G along the template: the
+        held tangent turns with the template's (unwrapped) heading, so a loop round a box end
+        turns the wrist by up to π. The jaws' θ is only defined modulo π (``gripper_yaw``);
+        a held object is not symmetric: turning the shorter way would lay it mirrored."""
+        headings = np.unwrap([frame_yaw(frame) for frame in template_frames(template.points)])
+        headings = np.append(headings, headings[-1])  # p*_M keeps the last frame's heading
+        offset = np.pi * round((self.grasping.theta - self.grasp_heading) / np.pi)
+        return headings + offset
 
 
 def _yaw_at(frames: np.ndarray, index: int) -> float:
@@ -122,10 +139,14 @@ def _nearer_first_end_last(skeleton: np.ndarray, template: Template) -> bool:
     return bool(np.linalg.norm(skeleton[-1, :2] - corner) < np.linalg.norm(skeleton[0, :2] - corner))
 
 
-def placing_index(template: Template, s: int, active: Arm, params: ReferenceParameters) -> int:
-    """k for p^L: the first crossing of x = side·δ_l at least ``min_advance`` past p*_s."""
+def placing_index(
+    template: Template, s: int, active: Arm, params: ReferenceParameters, previous_k: int | None = None
+) -> int:
+    """k for p^L: the first crossing of x = side·δ_l beyond p*_s and at least ``min_advance``
+    past the previous cycle's p^L (past p*_s in the first cycle, or without a previous one)."""
     x = template.points[:, 0] - active.side * params.delta_l_m
-    start_s = template.arclength[s - 1] if s > 0 else 0.0
+    start = previous_k + 1 if previous_k is not None else s
+    start_s = template.arclength[start - 1] if start > 0 else 0.0
     end = end_index(template, params.end_margin_m)
     first_cycle = _nothing_packed(template, s, params)
     crossing = np.nonzero(x[:-1] * x[1:] <= 0)[0]
@@ -164,10 +185,11 @@ def inset_from_walls(
     """The point moved (per axis) so the gripper's footprint at yaw θ keeps the clearance from
     the box's inner walls (and the centre line at least d_O/2 from them); ``closed``: the
     fingers together (the assistant's press), not on each side of the object."""
+    clearance = params.press_clearance_m if closed else params.wall_clearance_m
     across = params.finger_thickness_m if closed else template.leo.width_m / 2 + params.finger_thickness_m
     along = params.jaw_length_m / 2
     c, s = abs(np.cos(theta)), abs(np.sin(theta))
-    reach = np.array([along * c + across * s, along * s + across * c]) + params.wall_clearance_m
+    reach = np.array([along * c + across * s, along * s + across * c]) + clearance
     margin = np.maximum(reach, template.leo.width_m / 2)
     half = np.maximum(np.array([template.box.length_m / 2, template.box.width_m / 2]) - margin, 0.0)
     inset = np.array(point, dtype=float)
@@ -181,17 +203,19 @@ def reference_points(
     skeleton: np.ndarray,
     active: Arm,
     params: ReferenceParameters = ReferenceParameters(),
+    previous_k: int | None = None,
 ) -> ReferencePoints:
     """p^L, p^G, p^F and their poses for the cycle whose packed split is s.
 
-    ``skeleton`` is P^O (N, 3), centre-line points ordered towards the object's free end p^O_N.
+    ``skeleton`` is P^O (N, 3), centre-line points ordered towards the object's free end p^O_N;
+    ``previous_k`` is the last cycle's p^L index, from which this cycle advances.
     """
     skeleton = np.asarray(skeleton, dtype=float)
     if len(skeleton) < 2:
         raise ValueError("the skeleton P^O needs at least two points to place a grasp")
     if _nothing_packed(template, s, params) and _nearer_first_end_last(skeleton, template):
         skeleton = skeleton[::-1]
-    k = placing_index(template, s, active, params)
+    k = placing_index(template, s, active, params, previous_k)
     f = fixing_index(template, s, k, active, params)
     frames = template_frames(template.points)
     # p̂_k: clamp to the skeleton's length so a slightly short estimate still gives a grasp.
@@ -199,7 +223,8 @@ def reference_points(
     p_g = point_at_length_to_end(skeleton, np.array([length_to_end]))[0]
     along = cumulative_length(skeleton)
     g = int(np.clip(np.searchsorted(along, along[-1] - length_to_end), 0, len(skeleton) - 2))
-    grasp_yaw = _yaw_at(object_frames(skeleton), g)
+    skeleton_frames = object_frames(skeleton)
+    grasp_yaw = _yaw_at(skeleton_frames, g)
     placing_yaw = _yaw_at(frames, k)
     p_l = inset_from_walls(template.points[k], placing_yaw, template, params)
     fixing_yaw = _yaw_at(frames, f)
@@ -212,6 +237,7 @@ def reference_points(
         fixing=Pose4(p_f[0], p_f[1], p_f[2], fixing_yaw),
         active=active,
         is_end=k == end_index(template, params.end_margin_m),
+        grasp_heading=frame_yaw(skeleton_frames[min(g, len(skeleton_frames) - 1)]),
     )
 
 

@@ -104,7 +104,8 @@ def hover_follow(
 ) -> Trajectory:
     """The Hover primitive's trajectory along ``hover_follow_waypoints``, checked before it
     is returned: it keeps Δh/2 from the curve and ``wall_clearance_m`` from the walls (less
-    the deviation bound), or as much as the current pose already has if that is less."""
+    the deviation bound), or, when the arm starts closer (an assistant pressing the object),
+    as much as its rise straight up by Δh keeps: lifting off a press passes the centre line."""
     path = hover_follow_waypoints(
         current,
         curve,
@@ -120,7 +121,8 @@ def hover_follow(
     )
     trajectory = through_waypoints(path, limits, max_deviation_m, workspace)
     report = check_clearance(trajectory, curve, box, wall_thickness_m)
-    start = check_clearance(path[:1], curve, box, wall_thickness_m)
+    lift_off = path[0, :3] + np.outer(np.linspace(0.0, hover_height_m, 17), [0.0, 0.0, 1.0])
+    start = check_clearance(lift_off, curve, box, wall_thickness_m)
     report.require(
         min(hover_height_m / 2, start.object_m) - max_deviation_m - 1e-6,
         min(wall_clearance_m, start.wall_m) - max_deviation_m - 1e-6,

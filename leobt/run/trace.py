@@ -1,4 +1,4 @@
-"""The run trace: every node status change with its tick and time, as JSON lines.
+"""The run trace: every node status (or message) change with its tick and time, as JSON lines.
 
 The first line is a header naming the tree file, so ``leobt replay`` can draw the tree again;
 each further line is ``{"tick", "time_s", "node", "status", "message"}``. The recorder diffs
@@ -55,17 +55,18 @@ class TraceRecorder:
     ) -> None:
         self._stream = stream
         self._nodes = [(path_of(node), node) for node in root.iterate()]
-        self._last: dict[str, str] = {path: py_trees.common.Status.INVALID.name for path, _ in self._nodes}
+        self._last: dict[str, tuple[str, str]] = {path: (py_trees.common.Status.INVALID.name, "") for path, _ in self._nodes}
         stream.write(json.dumps({"format": TRACE_FORMAT, "nodes": [p for p, _ in self._nodes], **header}) + "\n")
 
     def record(self, tick: int, time_s: float) -> list[TraceEvent]:
-        """Write (and return) the status changes since the previous call."""
+        """Write (and return) the changes of status or message since the previous call (a node
+        that succeeds again with a new message, e.g. the next cycle's references, is a change)."""
         events = []
         for path, node in self._nodes:
-            status = node.status.name
-            if status != self._last[path]:
-                self._last[path] = status
-                event = TraceEvent(tick, round(time_s, 6), path, status, node.feedback_message or "")
+            state = (node.status.name, node.feedback_message or "")
+            if state != self._last[path]:
+                self._last[path] = state
+                event = TraceEvent(tick, round(time_s, 6), path, *state)
                 events.append(event)
                 self._stream.write(json.dumps(event.__dict__) + "\n")
         return events

@@ -34,6 +34,11 @@ RISE = Param(
     "in the air stays put; lifting it would lever a stiff rod's packed part out)", "always",
     choices=("always", "below_rim"),
 )
+DEPTH = Param(
+    "depth_m", "number", "Approach: how much below z* to go where the object is in the air (never below a centre "
+    "line on the floor, d_O/2, or near a wall on the rim): the jaws enclose a tail whose z* reads high", 0.0,
+    minimum=0.0, maximum=0.05, unit="m",
+)
 PRIMITIVES = ("hover", "approach", "fix", "leave", "reset")
 TARGETED = ("hover", "approach", "fix")
 
@@ -155,7 +160,7 @@ register(NodeType(
 ))
 register(NodeType(
     "approach", "action", "Approach: down to z*, the object's centre line at the reference, at the current x, y.",
-    (ARM, TARGET), _leaf(Approach), keys=tuple(Approach.KEYS), needs=MOTION, label=_targeted("approach"),
+    (ARM, TARGET, DEPTH), _leaf(Approach), keys=tuple(Approach.KEYS), needs=MOTION, label=_targeted("approach"),
 ))
 register(NodeType(
     "fix", "action", "Fix: down to the object's surface z* + Δf, pressing it into the box.",
@@ -201,6 +206,8 @@ def _build_movement(spec: NodeSpec, children: list[Behaviour]) -> Behaviour:
         options["rise"] = params["rise"]
     if primitive == "fix":
         options["delta_f_m"] = params["delta_f_m"]
+    if primitive == "approach":
+        options["depth_m"] = params["depth_m"]
     steps.append(PRIMITIVE_CLASSES[primitive](name=primitive, remap=remap, **options))
     return py_trees.composites.Sequence(name=spec.name, memory=True, children=steps)
 
@@ -219,6 +226,7 @@ register(NodeType(
         HOLD,
         DELTA_H,
         DELTA_F,
+        DEPTH,
         RISE,
     ),
     _build_movement,
@@ -269,7 +277,7 @@ register(NodeType(
         Param("placing_offset_m", "number", "δ_l: distance of p^L from the box's j_B axis", 0.05, minimum=0.0, maximum=1.0, unit="m"),
         Param("fixing_distance_m", "number", "δ_f: distance of p^F from p^L", 0.10, minimum=0.0, exclusive_minimum=True, maximum=1.0, unit="m"),
         Param("min_advance_m", "number", "least arc length past the packed part for p^L", 0.15, minimum=0.0, maximum=2.0, unit="m"),
-        Param("wall_clearance_m", "number", "room between the placing gripper's footprint (at its yaw) and the walls: p^L's pose is inset by it", 0.006, minimum=0.0, maximum=0.2, unit="m"),
+        Param("wall_clearance_m", "number", "room between the placing gripper's footprint (at its yaw) and the walls: p^L's pose is inset by it (a bent stiff rod pushes the held gripper 4-7 mm outwards)", 0.012, minimum=0.0, maximum=0.2, unit="m"),
         Param("end_margin_m", "number", "the last cycle grasps and places the object this far from its end", 0.03, minimum=0.0, maximum=0.5, unit="m"),
         Param("finger_thickness_m", "number", "a finger's thickness: its outer face is d_O/2 + this from the held centre line", 0.008, minimum=0.0, maximum=0.1, unit="m"),
         Param("jaw_length_m", "number", "the jaws' length along the held object (the footprint turned by the gripper's yaw)", 0.03, minimum=0.0, maximum=0.3, unit="m"),

@@ -224,3 +224,43 @@ def test_the_assistant_joins_the_template_beyond_p_f_never_over_the_active_arm()
     assert entry == int(np.argmin(np.linalg.norm(template[: f + 1, :2] - right_home, axis=1)))
     # p^F after p^L: the entry is at or after p^F
     assert fixing_entry(template, 28, 60, right_home) >= 60
+
+
+@pytest.mark.parametrize(
+    ("grasping", "expected_z"),
+    [
+        (Pose4(-0.30, 0.0, 0.250, 0.0), 0.250 - 0.015),  # a tail in the air: 15 mm deeper
+        (Pose4(0.02, 0.0, 0.030, 0.0), None),  # inside the box: not below a centre line on the floor
+        (Pose4(-0.134, 0.0, 0.110, 0.0), None),  # over the rim: not below a centre line lying on it
+    ],
+)
+def test_approach_with_a_depth_goes_deeper_only_where_the_object_is_in_the_air(
+    scenario, tmp_path, planned, grasping, expected_z
+):
+    backend = ScriptedBackend(scenario)
+    backend.poses[Arm.LEFT] = Pose4(grasping.x, grasping.y, 0.35, 0.0)
+    Blackboard.set("/refs", type(planned)(**{**planned.__dict__, "grasping": grasping}))
+    run_until_done(tree_from_yaml("root:\n  approach: {arm: active, target: grasp, depth_m: 0.015}\n", tmp_path, backend), backend)
+    d_o, h_b = scenario.leo.width_m, scenario.box.height_m
+    floor = d_o / 2 if abs(grasping.x) < scenario.box.length_m / 2 - d_o else h_b + d_o / 2
+    lowest = max(grasping.z - 0.015, floor)
+    assert backend.pose(Arm.LEFT).z == pytest.approx(expected_z if expected_z is not None else min(grasping.z, lowest))
+    assert backend.pose(Arm.LEFT).z >= min(grasping.z, floor) - 1e-9
+
+
+def test_carrying_round_the_box_end_turns_the_held_object_half_a_turn(scenario, tmp_path, planned):
+    # Cycle 2 of PEF-972: the tail rises from the packed part over the −x rim; p^L = p*_64 lies
+    # beyond the semicircle round the −x end, where the template heads +x: the held tangent
+    # (towards −x at p^G) must turn by about −π, although the jaws' θ mod π barely changes.
+    template = Blackboard.get("/model").template
+    tail = np.linspace([-0.05, -0.07, 0.03], [-0.70, 0.05, 0.45], 60)
+    refs = reference_points(template, 45, tail, Arm.LEFT, previous_k=28)
+    assert refs.k == 63
+    Blackboard.set("/refs", refs)
+    backend = ScriptedBackend(scenario)
+    backend.poses[Arm.LEFT] = refs.grasping.with_z(refs.grasping.z + 0.08)
+    backend.closed[Arm.LEFT] = True
+    run_until_done(tree_from_yaml("root:\n  hover: {arm: active, target: place, delta_h_m: 0.08}\n", tmp_path, backend), backend)
+    turn = backend.pose(Arm.LEFT).theta - refs.grasping.theta
+    assert turn == pytest.approx(-math.pi, abs=0.5)
+    assert math.remainder(backend.pose(Arm.LEFT).theta - refs.placing.theta, math.pi) == pytest.approx(0.0, abs=1e-6)

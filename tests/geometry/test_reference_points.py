@@ -1,5 +1,7 @@
 """The reference point generator: p^L at δ_l from j_B, p^F at δ_f from p^L, p^G on the skeleton."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -30,7 +32,8 @@ def test_paper_fixing_point_is_delta_f_from_the_placing_point_on_the_assistant_s
     template = spiral_template(BOX, PEF, points=150)
     paper = ReferenceParameters(delta_l_m=0.05, delta_f_m=0.10)  # fixing_reach_m ≤ δ_f: the paper's rule
     refs = reference_points(template, 0, straight_skeleton(PEF.length_m), Arm.LEFT, paper)
-    distance = np.hypot(refs.fixing.x - refs.placing.x, refs.fixing.y - refs.placing.y)
+    # the rule is on the template points; the poses are inset from the walls by different amounts
+    distance = np.linalg.norm(template.points[refs.f, :2] - template.points[refs.k, :2])
     assert distance == pytest.approx(paper.delta_f_m, abs=template.spacing_m)
     assert refs.fixing.x > refs.placing.x  # the assistant (Right) side
 
@@ -118,7 +121,7 @@ def test_the_closed_press_keeps_the_centre_line_along_a_wall_and_its_jaws_clear_
     corner = np.array([BOX.length_m / 2, -BOX.width_m / 2 + PEF.width_m / 2, PEF.width_m / 2])
     inset = inset_from_walls(corner, 0.0, template, PARAMS, closed=True)
     assert inset[1] == pytest.approx(corner[1])
-    assert BOX.length_m / 2 - (inset[0] + PARAMS.jaw_length_m / 2) == pytest.approx(PARAMS.wall_clearance_m)
+    assert BOX.length_m / 2 - (inset[0] + PARAMS.jaw_length_m / 2) == pytest.approx(PARAMS.press_clearance_m)
     open_inset = inset_from_walls(corner, 0.0, template, PARAMS)
     assert open_inset[1] > corner[1] + PARAMS.finger_thickness_m  # open fingers straddle the rod: moved off the wall
 
@@ -157,3 +160,28 @@ def test_with_nothing_packed_the_grasp_counts_from_the_end_away_from_the_first_c
     assert backward.grasping.position == pytest.approx(forward.grasping.position)
     assert np.hypot(forward.grasping.x - BOX.length_m / 2, forward.grasping.y + 0.17) == pytest.approx(
         template.arclength[forward.k], abs=1e-6)
+
+
+def test_each_cycle_advances_from_the_last_placing_point_not_from_an_over_read_split():
+    # PEF-972 after cycle 1 (p^L = p*_29): P over-reads s = 45 where the rod rises over the rim.
+    # Counting the advance from s skips the next crossing p*_64 (124 mm past p*_45) for the
+    # end; from the last p^L it is the paper's second placing point (k = 64, 1-based).
+    template = spiral_template(BOX, PEF, points=150)
+    tail = np.linspace([-0.05, -0.07, 0.03], [-0.70, 0.05, 0.45], 60)
+    from_split = reference_points(template, 45, tail, Arm.LEFT, PARAMS)
+    from_last = reference_points(template, 45, tail, Arm.LEFT, PARAMS, previous_k=28)
+    assert from_last.k == 63
+    assert from_split.k != 63
+    assert template.arclength[from_last.k] - template.arclength[28] >= PARAMS.min_advance_m
+
+
+def test_carried_yaws_follow_the_template_heading_from_the_grasp():
+    template = spiral_template(BOX, PEF, points=150)
+    refs = reference_points(template, 0, straight_skeleton(PEF.length_m), Arm.LEFT, PARAMS)
+    yaws = refs.carried_yaws(template)
+    # the first segment heads −x like the rod at p^G (towards its free end): no turn there
+    assert math.remainder(yaws[0] - refs.grasping.theta, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
+    # half-way round the −x end the held tangent has turned a quarter turn, clockwise
+    quarter = int(np.argmin(np.abs(template.points[:80, 1])))
+    assert yaws[quarter] - yaws[0] == pytest.approx(-math.pi / 2, abs=0.1)
+    assert np.all(np.abs(np.diff(yaws)) < 0.5)  # continuous: no jump of π between neighbours

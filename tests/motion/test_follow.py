@@ -123,3 +123,14 @@ def test_reset_goes_up_across_and_down_clear_of_the_walls():
     assert np.allclose(path[2, :2], initial[:2]) and np.allclose(path[-1], initial)
     trajectory = through_waypoints(path, LIMITS, 0.003)
     assert check_clearance(trajectory, np.array([[0, 0, 0.0]]), BOX).wall_m >= 0.01 - 0.003
+
+
+def test_a_hover_from_a_press_may_lift_off_through_the_centre_line():
+    # The assistant pressing 6 mm below the centre line, 2 mm beside it, hovers to another
+    # point: rising, it passes within 2 mm of the line, closer than where it starts (6.3 mm).
+    template = spiral_template(BOX, parse_object("PEF-972"), points=150).points
+    press = template[12] + np.array([0.0, -0.002, -0.006])
+    trajectory = hover_follow(np.append(press, 0.0), template, 79, 0.08, BOX, 0.0, LIMITS)
+    assert check_clearance(trajectory, template, BOX).object_m < 0.003
+    end = trajectory.sample(trajectory.duration).position
+    assert end[:3] == pytest.approx(template[79] + [0.0, 0.0, 0.08], abs=1e-6)
