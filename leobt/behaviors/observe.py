@@ -61,7 +61,8 @@ class Observe(Leaf):
     }
 
     def update(self) -> Status:
-        # Imported here: perception loads open3d (~1 s), which loading or drawing a tree never needs.
+        # Imported here: perception loads scipy's spatial and graph modules, which loading or
+        # drawing a tree never needs.
         from leobt.perception.config import PerceptionConfig
         from leobt.perception.hybrid_model import HybridModel
         from leobt.perception.pipeline import perceive
