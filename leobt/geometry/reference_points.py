@@ -55,8 +55,9 @@ Where the paper is silent leobt decides, and says so here:
   fingers and 30 mm jaws in the simulated grippers: d_O/2 + 20 mm when the jaws lie along the
   wall). The clearance is 12 mm: a stiff rod bent round a box end pushes the gripper holding
   it 4-7 mm outwards (PEF-972's cycle 2 on MuJoCo put a finger 3.5 mm into the +y wall with
-  6 mm; 12 mm costs PUF-250 and SCF-250 1.2-2.2 mm of e). A real gripper has the same problem; after the release the foam relaxes towards the
-  wall (the report's similarity and e say what the inset costs). p^L's index k and the
+  6 mm; 12 mm costs PUF-250 and SCF-250 1.2-2.2 mm of e). A real gripper has the same
+  problem; after the release the foam relaxes towards the wall (the report's similarity and e
+  say what the inset costs). p^L's index k and the
   template itself are unchanged.
 """
 
@@ -76,8 +77,8 @@ from leobt.geometry.template import Template
 @dataclass(frozen=True)
 class ReferenceParameters:
     """δ_l, δ_f (paper values for PEF-972: 50 mm and 100 mm), the minimum advance per cycle,
-    the placing gripper's and the press's clearances from the walls, how far from the object's end the last
-    grasp closes, the gripper's finger thickness and jaw length (its footprint), and the
+    the placing gripper's and the press's clearances from the walls, how far from the object's
+    end the last grasp closes, the gripper's finger thickness and jaw length (its footprint), and the
     farthest p^F may be from p^L."""
 
     delta_l_m: float = 0.050
