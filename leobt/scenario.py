@@ -31,15 +31,17 @@ class ScenarioError(LeobtError):
 class CameraSpec:
     """A top-view depth camera like the paper's RealSense L515, looking straight down.
 
-    The default intrinsics give the L515's 70° x 55° depth field of view at 640 x 480. Noise is
+    The default intrinsics give the L515's 70° x 55° depth field of view at its full 1024 x 768;
+    1.6 m above the table it sees 2.2 x 1.7 m there, and at 0.6 m above the box still 1.3 m
+    wide, where a stiff rod's tail, levered up over the rim, stands. Noise is
     a seeded Gaussian of ``noise_m`` at 1 m growing with depth², and ``dropout`` is the share of
     pixels with no return (L515: about 1 mm and a few % on foam).
     """
 
-    width: int = 640
-    height: int = 480
+    width: int = 1024
+    height: int = 768
     horizontal_fov_deg: float = 70.0
-    position_m: tuple[float, float, float] = (-0.15, -0.05, 1.1)
+    position_m: tuple[float, float, float] = (-0.1, 0.0, 1.6)
     noise_m: float = 0.001
     dropout: float = 0.02
 

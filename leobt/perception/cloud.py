@@ -3,8 +3,9 @@
 Back-projects the pixels with a return, measures heights from the table (a RANSAC plane fitted
 beside the box when the pose may be slightly off, else z = 0 of the box frame), and removes
 what is not the object: the table and box floor (too low), arms and grippers (above the
-ceiling h_B + margin, and above the object's own top: ``ceiling.above_object``), the box walls
-(from the known box pose), and whatever lies beyond the workspace. Points near the image border or the workspace limit are kept aside so that an
+ceiling h_B + margin; the grippers where the frame's ``tools`` put them, ``perception.tools``,
+or, in a frame without them, what rises above the object's own top, ``ceiling.above_object``),
+the box walls (from the known box pose), and whatever lies beyond the workspace. Points near the image border or the workspace limit are kept aside so that an
 object cut by them can be recognised.
 """
 
@@ -20,6 +21,7 @@ from leobt.perception.ceiling import above_object
 from leobt.perception.config import PerceptionConfig
 from leobt.perception.frame import DepthFrame
 from leobt.perception.plane import ransac_plane
+from leobt.perception.tools import on_tools
 
 
 @dataclass(frozen=True)
@@ -113,8 +115,11 @@ def extract(frame: DepthFrame, box: Box, config: PerceptionConfig) -> RawCloud:
     points[:, 2] = height
     off_walls = ~_on_walls(points, box, config)
     points, rows, cols = points[off_walls], rows[off_walls], cols[off_walls]
-    below = ~above_object(points, config, box.height_m + config.lying_top_above_box_m)
-    points, rows, cols = points[below], rows[below], cols[below]
+    if len(frame.tools):
+        not_tool = ~on_tools(points, frame.tools, config.tool_margin_m)
+    else:
+        not_tool = ~above_object(points, config, box.height_m + config.lying_top_above_box_m)
+    points, rows, cols = points[not_tool], rows[not_tool], cols[not_tool]
     h, w = frame.shape
     border = (rows < config.border_px) | (rows >= h - config.border_px) | (cols < config.border_px) | (cols >= w - config.border_px)
     inside_view = np.ones(len(points), dtype=bool)

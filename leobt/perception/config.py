@@ -31,12 +31,14 @@ class PerceptionConfig:
     # span more than 1.5 n pixels (a 30 mm rod 1.1 m below an L515: 12 px); 1 tests every pixel.
     coarse_stride_px: int = 4
     table_clearance_m: float = 0.006  # points lower than this are the table or the box floor
-    # The ceiling: what is higher than h_B + this is cut. A stiff rod propped on the rim rises
-    # outside as a lever (PEF-972 in 270x207x80: its tail to h_B + 0.35 m, 0.6 m beyond the rim),
-    # so the ceiling is high; grippers are cut by the climb rule. Not higher: the default camera
-    # (1.1 m up, 70° wide) sees 0.5 m either side of its axis at h_B + 0.3 m; a tail higher up
-    # leaves the image and the frame would be refused as cut by the border.
-    max_height_above_box_m: float = 0.3
+    # The ceiling: what is higher than h_B + this is cut (the arms above their grippers). A stiff
+    # rod propped on the rim rises outside as a lever (PEF-972 in 270x207x80: its tail to
+    # h_B + 0.47 m, 0.6 m beyond the rim), so the ceiling is high. The default camera (1.6 m up,
+    # 70° wide) still sees 0.64 m either side of its axis at h_B + 0.6 m.
+    max_height_above_box_m: float = 0.6
+    # Grippers in a frame that carries the arms' tool poses (DepthFrame.tools) are removed with
+    # this margin around them (perception/tools.py); frames without them use the climb rule below.
+    tool_margin_m: float = 0.01
     # An object lying on the rim has its top below h_B + this; d_O (the object's top, which sets
     # the ceiling over the object) is estimated from the cells below it only, so neither a tail
     # in the air nor a palm over the box raises it.
@@ -60,7 +62,7 @@ class PerceptionConfig:
     # Objects: connected pieces of the downsampled cloud, joined across gaps (occlusions).
     cluster_radius_m: float = 0.011
     min_cluster_points: int = 25
-    max_gap_m: float = 0.12
+    max_gap_m: float = 0.2  # a pressing gripper, removed with its margin across the rod, hides ~0.13 m of it
     # Skeletons.
     polar_step_deg: float = 2.0  # the paper's fixed angular interval between rays
     polar_max_crossing_ratio: float = 3.0  # a ray crossing more than this many widths: not polar

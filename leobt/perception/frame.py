@@ -3,18 +3,27 @@
 The camera frame is OpenCV's (x right, y down, z forward); ``depth`` is that z, 0 or NaN where
 the sensor gave no return. ``T_box_camera`` maps camera-frame points into the box frame {F_B}.
 Frames are stored as ``.npz`` files with the keys ``depth``, ``K``, ``T_box_camera`` and the
-optional ``rgb`` (H x W x 3) and ``time_s``.
+optional ``rgb`` (H x W x 3), ``time_s`` and ``tools``.
+
+``tools`` (k, 7) are the grippers in view at the capture instant, as the arms' kinematics give
+them: tool point x, y, z, yaw θ, and the top view of the gripper (half its length along the
+tool's x-axis, half its width across it, and how far its fingers reach below the tool point),
+all in the box frame (m, rad). Perception removes what lies within them (``perception.tools``).
 """
 
 from __future__ import annotations
 
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from leobt.errors import LeobtError
+
+
+TOOL_COLUMNS = 7
+"""A gripper in view: x, y, z, θ of its tool point, half length, half width, reach below (m, rad)."""
 
 
 class FrameError(LeobtError):
@@ -30,11 +39,13 @@ class DepthFrame:
     T_box_camera: np.ndarray
     rgb: np.ndarray | None = None
     time_s: float = 0.0
+    tools: np.ndarray = field(default_factory=lambda: np.empty((0, TOOL_COLUMNS)))
 
     def __post_init__(self) -> None:
         self.depth = np.asarray(self.depth, dtype=float)
         self.K = np.asarray(self.K, dtype=float)
         self.T_box_camera = np.asarray(self.T_box_camera, dtype=float)
+        self.tools = np.asarray(self.tools, dtype=float).reshape(-1, TOOL_COLUMNS)
         _check_shapes(self.depth, self.K, self.T_box_camera, self.rgb, "depth frame")
 
     @property
@@ -48,7 +59,7 @@ class DepthFrame:
 
     def save_npz(self, path: str | Path) -> None:
         """Write the frame in the npz format ``leobt perceive`` reads."""
-        arrays = {"depth": self.depth, "K": self.K, "T_box_camera": self.T_box_camera, "time_s": self.time_s}
+        arrays = {"depth": self.depth, "K": self.K, "T_box_camera": self.T_box_camera, "time_s": self.time_s, "tools": self.tools}
         if self.rgb is not None:
             arrays["rgb"] = np.asarray(self.rgb)
         np.savez_compressed(path, **arrays)
@@ -76,7 +87,10 @@ class DepthFrame:
         rgb = arrays.get("rgb")
         _check_shapes(arrays["depth"], arrays["K"], arrays["T_box_camera"], rgb, str(path))
         time_s = float(arrays["time_s"]) if "time_s" in arrays else 0.0
-        return cls(arrays["depth"], arrays["K"], arrays["T_box_camera"], rgb, time_s)
+        tools = arrays.get("tools", np.empty((0, TOOL_COLUMNS)))
+        if tools.size % TOOL_COLUMNS:
+            raise FrameError(f"{path}: tools must be k x {TOOL_COLUMNS} (x, y, z, θ, half length, half width, reach below), got shape {tools.shape}")
+        return cls(arrays["depth"], arrays["K"], arrays["T_box_camera"], rgb, time_s, tools)
 
 
 def _check_shapes(depth: np.ndarray, K: np.ndarray, T: np.ndarray, rgb: np.ndarray | None, where: str) -> None:

@@ -29,7 +29,7 @@ from leobt.arms import Arm
 from leobt.backends.base import Capability, CommandState, CommandStatus, Fault
 from leobt.backends.mujoco.camera import DepthCamera
 from leobt.backends.mujoco.chain import Chain
-from leobt.backends.mujoco.gripper import LINEAR_DRIVE, YAW_DRIVE, GripperGeometry
+from leobt.backends.mujoco.gripper import FINGER_THICKNESS_M, LINEAR_DRIVE, PALM_OVERHANG_M, YAW_DRIVE, GripperGeometry
 from leobt.backends.mujoco.mjcf import (
     DRIVE_AXES,
     OBSTACLE_GEOMS,
@@ -223,8 +223,10 @@ class MuJoCoBackend:
         return bool(self._arms[arm].held)
 
     def capture(self) -> DepthFrame:
-        """A top-view depth frame, rendered offscreen with the L515 noise model."""
-        return self._camera.capture(self.data, self.time())
+        """A top-view depth frame, rendered offscreen with the L515 noise model, with the
+        grippers' poses at that instant (the robot's self-filter, perception/tools.py)."""
+        tools = [self.gripper.jaw_space().top_view(self.pose(arm), FINGER_THICKNESS_M, PALM_OVERHANG_M) for arm in Arm]
+        return self._camera.capture(self.data, self.time(), np.array(tools))
 
     def time(self) -> float:
         """Simulated seconds since the start (after the rod settled)."""

@@ -39,8 +39,9 @@ class DepthCamera:
         depth[depth >= 0.999 * self._far_m] = NO_RETURN
         return depth
 
-    def capture(self, data: mujoco.MjData, time_s: float) -> DepthFrame:
-        """A frame as the L515 would give it: noisy depth, K, T_box_camera, optionally RGB."""
+    def capture(self, data: mujoco.MjData, time_s: float, tools: np.ndarray) -> DepthFrame:
+        """A frame as the L515 would give it: noisy depth, K, T_box_camera, optionally RGB, and
+        the grippers in view (``tools``, see DepthFrame)."""
         depth = noisy_depth(self.ideal_depth(data), self._rng, self._spec.noise_m, self._spec.dropout)
         rgb = None
         if self._rgb:
@@ -48,7 +49,7 @@ class DepthCamera:
                 self._rgb_renderer = mujoco.Renderer(self._model, self._spec.height, self._spec.width)
             self._rgb_renderer.update_scene(data, CAMERA_NAME)
             rgb = self._rgb_renderer.render().copy()
-        return DepthFrame(depth=depth, K=self._spec.K, T_box_camera=self._spec.T_box_camera, rgb=rgb, time_s=time_s)
+        return DepthFrame(depth=depth, K=self._spec.K, T_box_camera=self._spec.T_box_camera, rgb=rgb, time_s=time_s, tools=tools)
 
     def close(self) -> None:
         """Free the GL contexts; idempotent."""

@@ -28,6 +28,8 @@ from leobt.catalog import LEO, Box
 
 FINGER_THICKNESS_M = 0.008
 PALM_HEIGHT_M = 0.03
+PALM_OVERHANG_M = 0.005
+"""How far the palm reaches beyond the jaws along them (across, it ends with the fingers)."""
 PALM_RIM_CLEARANCE_M = 0.01
 """How far the palm stays above the rim (or the object's top) while the jaws hold the object."""
 CLOSED_GAP_M = 0.002

@@ -40,6 +40,7 @@ from leobt.backends.mujoco.gripper import (
     JAW_INERTIA_KGM2,
     JAW_MASS_KG,
     LINEAR_DRIVE,
+    PALM_OVERHANG_M,
     YAW_DRIVE,
     GripperGeometry,
 )
@@ -200,7 +201,7 @@ def _gripper(
              rgba=colour, **contact)
     palm_half_width = geometry.opening_m / 2 + geometry.finger_thickness_m
     _sub(body, "geom", name=f"{arm.value}_palm", type_="box",
-         size=_f(geometry.finger_length_m / 2 + 0.005, palm_half_width, geometry.palm_height_m / 2),
+         size=_f(geometry.finger_length_m / 2 + PALM_OVERHANG_M, palm_half_width, geometry.palm_height_m / 2),
          pos=_f(0, 0, geometry.reach_above_m + geometry.palm_height_m / 2),
          contype=str(OBSTACLE_TYPE), conaffinity=str(OBSTACLE_AFFINITY), rgba=colour, **contact)
     if coupling_m > 0:

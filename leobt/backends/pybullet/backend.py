@@ -23,7 +23,14 @@ from leobt.arms import Arm
 from leobt.backends.base import Capability, CommandState, CommandStatus, Fault
 from leobt.backends.pybullet.camera import Camera, Render
 from leobt.backends.pybullet.chain import RodChain
-from leobt.backends.pybullet.gripper import CLOSING_TIME_S, RELEASE_RAMP_S, Gripper, GripperGeometry
+from leobt.backends.pybullet.gripper import (
+    CLOSING_TIME_S,
+    FINGER_THICKNESS_M,
+    PALM_OVERHANG_M,
+    RELEASE_RAMP_S,
+    Gripper,
+    GripperGeometry,
+)
 from leobt.backends.pybullet.options import options_from_mapping
 from leobt.backends.pybullet.scene import build_table, build_walls
 from leobt.backends.pybullet.softbody import SoftRod
@@ -243,11 +250,14 @@ class PyBulletBackend:
     # -- camera -------------------------------------------------------------------------------
 
     def capture(self) -> DepthFrame:
+        """A top-view depth frame with the L515 noise model, and the grippers' poses at that
+        instant (the robot's self-filter, perception/tools.py)."""
         render = self.camera.render()
         self._last_render = render
         spec = self.scenario.camera
         depth = noisy_depth(render.depth_m, self._rng, spec.noise_m, spec.dropout)
-        return DepthFrame(depth, self.camera.K, self.camera.T_box_camera, render.rgb, self._time)
+        tools = [self.geometry.jaws.top_view(self.pose(arm), FINGER_THICKNESS_M, PALM_OVERHANG_M) for arm in Arm]
+        return DepthFrame(depth, self.camera.K, self.camera.T_box_camera, render.rgb, self._time, np.array(tools))
 
     def camera_truth(self) -> CameraTruth:
         """The ground truth of the last captured frame: the object's mask and centre line."""

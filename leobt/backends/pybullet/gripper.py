@@ -40,6 +40,8 @@ COUPLING_M = 0.05
 """From the palm's top to the arm's flange (a tool changer and the gripper's housing)."""
 GRIPPER_MASS_KG = 0.1
 FINGER_MASS_KG = 0.005
+PALM_OVERHANG_M = 0.005
+"""How far the palm reaches beyond the jaws, along them and across the fingers."""
 JAW_LINK = 2
 JAW_MASS_KG = 0.005
 JAW_INERTIA_KGM2 = 1e-5
@@ -127,7 +129,7 @@ class Gripper:
     def __init__(self, client: int, geometry: GripperGeometry, home: Pose4, color, grasp_friction_torque_nm: float) -> None:
         self.client, self.geometry = client, geometry
         jaws = geometry.jaws
-        palm_half = [jaws.length_m / 2 + 0.005, jaws.opening_m / 2 + FINGER_THICKNESS_M + 0.005, PALM_HEIGHT_M / 2]
+        palm_half = [jaws.length_m / 2 + PALM_OVERHANG_M, jaws.opening_m / 2 + FINGER_THICKNESS_M + PALM_OVERHANG_M, PALM_HEIGHT_M / 2]
         palm_offset = [0.0, 0.0, jaws.reach_above_m + PALM_HEIGHT_M / 2]
         finger_half = [jaws.length_m / 2, FINGER_THICKNESS_M / 2, geometry.finger_height_m / 2]
         finger_z = -jaws.reach_below_m + geometry.finger_height_m / 2

@@ -1,9 +1,11 @@
 """The depth camera's error model, applied to a rendered (ideal) depth image.
 
-A RealSense L515 (the paper's camera) measures about 1 mm of noise at 1 m, growing with the
-square of the depth, and returns nothing for a few % of the pixels on foam. The model: seeded
-Gaussian noise of standard deviation noise_m·(z / 1 m)², and dropout pixels (uniformly random,
-share ``dropout``) set to 0, the value a RealSense driver gives for "no return".
+A RealSense L515 (the paper's camera) measures about 1 mm of noise at 1 m and returns nothing
+for a few % of the pixels on foam. It is a time-of-flight LiDAR: its range noise grows in
+proportion to the range (a stereo camera's grows with its square), as in the synthetic frames'
+model (leobt.perception.synthetic). The model: seeded Gaussian noise of standard deviation
+noise_m·(z / 1 m), and dropout pixels (uniformly random, share ``dropout``) set to 0, the value a
+RealSense driver gives for "no return".
 """
 
 from __future__ import annotations
@@ -19,6 +21,6 @@ def noisy_depth(depth_m: np.ndarray, rng: np.random.Generator, noise_m: float, d
     if not 0.0 <= dropout < 1.0:
         raise ValueError(f"dropout must be in [0, 1), got {dropout}")
     depth = np.asarray(depth_m, dtype=float)
-    measured = depth + rng.standard_normal(depth.shape, dtype=np.float32) * (noise_m * depth**2)
+    measured = depth + rng.standard_normal(depth.shape, dtype=np.float32) * (noise_m * depth)
     lost = (rng.random(depth.shape, dtype=np.float32) < dropout) | (depth <= 0.0)
     return np.where(lost, NO_RETURN, measured)

@@ -34,6 +34,16 @@ class JawSpace:
             [c * relative[:, 0] + s * relative[:, 1], -s * relative[:, 0] + c * relative[:, 1], relative[:, 2]]
         )
 
+    def top_view(self, tool: Pose4, finger_thickness_m: float, palm_overhang_m: float) -> np.ndarray:
+        """The gripper as a frame's ``tools`` row (DepthFrame): the tool pose, half the palm's
+        length and width (the jaws' plus the fingers and the palm's overhang), reach below."""
+        return np.array([
+            *tool.as_array(),
+            self.length_m / 2 + palm_overhang_m,
+            self.opening_m / 2 + finger_thickness_m + palm_overhang_m,
+            self.reach_below_m,
+        ])
+
     def contains(self, tool: Pose4, points: np.ndarray) -> np.ndarray:
         """(N,) True for the points between the jaws."""
         local = self.to_tool(tool, points)

@@ -55,7 +55,7 @@ def test_depth_frames_back_project_onto_the_table_the_walls_and_the_rod():
     sim = MuJoCoBackend(short_scenario(camera=CameraSpec(noise_m=0.0, dropout=0.0)))
     frame = sim.capture()
     sim.close()
-    assert frame.depth.shape == (480, 640)
+    assert frame.depth.shape == (sim.scenario.camera.height, sim.scenario.camera.width)
     assert np.allclose(frame.K, sim.scenario.camera.K) and np.allclose(frame.T_box_camera, sim.scenario.camera.T_box_camera)
     v, u = np.nonzero(frame.depth > 0)
     z = frame.depth[v, u]
@@ -105,10 +105,11 @@ def test_frames_carry_the_seeded_l515_noise():
     first.close()
     second.close()
     assert np.array_equal(a.depth, b.depth)
-    dropped = (a.depth == 0) & (ideal > 0)
-    assert dropped.mean() == pytest.approx(first.scenario.camera.dropout, abs=0.005)
-    kept = (a.depth > 0) & (ideal > 0)
-    relative = (a.depth[kept] - ideal[kept]) / ideal[kept] ** 2
+    seen = ideal > 0  # beyond the table's edge nothing returns
+    dropped = (a.depth == 0) & seen
+    assert dropped.sum() / seen.sum() == pytest.approx(first.scenario.camera.dropout, abs=0.005)
+    kept = (a.depth > 0) & seen
+    relative = (a.depth[kept] - ideal[kept]) / ideal[kept]  # a time-of-flight camera: σ grows with the range
     assert relative.std() == pytest.approx(first.scenario.camera.noise_m, rel=0.05)
 
 

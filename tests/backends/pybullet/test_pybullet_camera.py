@@ -23,12 +23,12 @@ def test_the_rod_appears_on_top_of_its_centre_line(make_backend):
     pixels, depth = _project(frame, top[1:-1])
     columns, rows = np.floor(pixels).astype(int).T
     # Every inner centre-line point is inside the object's mask, and the measured depth there
-    # is the top of the rod (noise 1 mm at 1 m; dropout pixels read 0).
+    # is the top of the rod (noise 1 mm at 1 m, growing with the range; dropout pixels read 0).
     assert truth.object_mask[rows, columns].all()
     measured = frame.depth[rows, columns]
     seen = measured > 0
     assert seen.sum() >= len(measured) - 2
-    assert np.allclose(measured[seen], depth[seen], atol=0.004)
+    assert np.allclose(measured[seen], depth[seen], atol=4 * spec.noise_m * spec.position_m[2])
 
 
 def test_the_table_and_the_dropout(make_backend):
@@ -37,7 +37,8 @@ def test_the_table_and_the_dropout(make_backend):
     truth = backend.camera_truth()
     # The camera looks straight down: the table top z = 0 is at the camera's height in depth z.
     height = backend.scenario.camera.position_m[2]
-    u, v = 20, 460  # a corner of the view (−x, −y), over the table
+    pixel, _ = _project(frame, np.array([[-0.6, -0.4, 0.0]]))  # on the table, beside the rod
+    u, v = np.floor(pixel[0]).astype(int)
     assert not truth.object_mask[v, u]
     assert abs(truth.depth_m[v, u] - height) < 1e-3
     # Where something is in view, the share of pixels without a return is the dropout.
@@ -46,7 +47,7 @@ def test_the_table_and_the_dropout(make_backend):
     assert abs(share - backend.scenario.camera.dropout) < 0.005
     noise = frame.depth[seen] - truth.depth_m[seen]
     returned = frame.depth[seen] > 0
-    assert np.std(noise[returned]) < 2 * backend.scenario.camera.noise_m * height**2
+    assert np.std(noise[returned]) < 2 * backend.scenario.camera.noise_m * height
 
 
 def test_a_saved_frame_reads_back_for_perceive(make_backend, tmp_path):
