@@ -6,8 +6,10 @@ doc: >
   starts the next one (the paper measures e at the beginning of every loop), once two frames
   0.5 s apart agree that the object is at rest (a stiff tail still creeping after the release
   would be grasped where it was seen). When nothing is
-  left outside, both arms go back to x(t0) (Reset, "needed to visually observe the object")
-  and a last observation, with nothing occluding the box, gives the final e.
+  left outside but part of the packed object stands above its layer, the active arm presses
+  it down and holds it while the assistant lets go and resets (press.yaml); then both arms go
+  back to x(t0) (Reset, "needed to visually observe the object") and a last observation,
+  with nothing occluding the box, gives the final e.
 defaults:
   delta_h_m: 0.08     # Δh, Hover's height above a reference
   delta_f_m: 0.012    # Δf, Fix's height above the centre line z* (a PEF-38 rod's top is at 0.019)
@@ -35,7 +37,7 @@ root:
                 - subtree: {file: release.yaml}
                 - retry:
                     name: look
-                    attempts: 3
+                    attempts: 8
                     child:
                       sequence:
                         name: still-look
@@ -45,9 +47,16 @@ root:
                 - choose_active_arm
                 - selector:
                     name: change-if-needed
+                    memory: true  # once changing, finish it: after swap_roles the active arm is the nearest
                     children:
                       - active_is_nearest
                       - subtree: {file: change.yaml}
+      - selector:
+          name: flatten-if-needed
+          memory: true
+          children:
+            - object_lies_flat: {tolerance_m: 0.012}
+            - subtree: {file: press.yaml}
       - sequence:
           name: clear-view
           children:

@@ -37,7 +37,7 @@ from leobt.motion.follow import hover_follow, reset_waypoints, vertical_move
 from leobt.motion.planning import through_waypoints
 from leobt.motion.trajectory import Trajectory
 
-TARGETS = {"grasp": "grasping", "place": "placing", "fix": "fixing"}
+TARGETS = {"grasp": "grasping", "place": "placing", "fix": "fixing", "press": "pressing"}
 """A primitive's target name → the ReferencePoints field holding its pose x*."""
 
 
@@ -51,7 +51,7 @@ class EndEffectorMotion(ArmCommand):
         raise NotImplementedError
 
     def reference(self, target: str) -> Pose4:
-        """x* of a reference point (grasp p^G, place p^L, fix p^F) from the planned /refs."""
+        """x* of a reference point (grasp p^G, place p^L, fix p^F, a last press) from the planned /refs."""
         refs = self.read("/refs")
         pose = getattr(refs, TARGETS[target], None)
         if not isinstance(pose, Pose4):
@@ -66,7 +66,12 @@ class EndEffectorMotion(ArmCommand):
 
 
 class Hover(EndEffectorMotion):
-    """a1 Hover: Δh above p^G along the skeleton P^O, or above p^L / p^F along the template."""
+    """a1 Hover: Δh above p^G along the skeleton P^O, or above p^L / p^F along the template;
+    with ``route: over``, up to the initial height z(t0) (the paper's obstacle-free region
+    above the box, where Leave goes), across, and down to Δh above the reference: the
+    assistant's way to p^F, since the object the active arm has just carried no longer lies
+    where it was seen, and its tail, held up, crosses the template (PEF-972's cycle 3 on
+    MuJoCo: the follow at Δh above the template ran into it and stopped 42 mm short of p^F)."""
 
     PRIMITIVE = "hover"
     KEYS: ClassVar[Mapping[str, Access]] = {
@@ -75,11 +80,13 @@ class Hover(EndEffectorMotion):
     }
 
     def __init__(
-        self, *, name: str, arm: str, target: str, delta_h_m: float, remap: Mapping[str, str] | None = None
+        self, *, name: str, arm: str, target: str, delta_h_m: float, route: str = "follow",
+        remap: Mapping[str, str] | None = None,
     ) -> None:
         super().__init__(name=name, arm=arm, remap=remap)
         self.target = target
         self.delta_h_m = delta_h_m
+        self.route = route
 
     def curve(self, current: Pose4) -> tuple[np.ndarray, int, int | None]:
         """The curve to follow, the index of the reference point on it, and the entry index
@@ -95,6 +102,12 @@ class Hover(EndEffectorMotion):
         return curve, index, fixing_entry(curve, refs.k, refs.f, current.position)
 
     def plan(self, arm: Arm, current: Pose4) -> Trajectory:
+        if self.route == "over" or self.target == "press":  # a press point lies on no curve
+            reference = self.reference(self.target)
+            goal = [reference.x, reference.y, reference.z + self.delta_h_m, reference.theta]
+            path = reset_waypoints(current.as_array(), np.array(goal), self.backend.box,
+                                   travel_height_m=self.backend.home_pose(arm).z)
+            return through_waypoints(path, self.backend.motion_limits)
         curve, index, entry = self.curve(current)
         yaw: float | np.ndarray = self.reference(self.target).theta
         if self.target == "place" and self.backend.holding(arm):

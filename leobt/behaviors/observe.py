@@ -51,7 +51,9 @@ class BuildTemplate(Leaf):
 
 
 class Observe(Leaf):
-    """Capture → perceive → /perception → the hybrid model /model, and its e appended to /history."""
+    """Capture → perceive → /perception → the hybrid model /model, and its e appended to
+    /history (or, with ``history="replace"``, in place of the last entry: the same cycle seen
+    again after the object moved)."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {
         "/template": Access.READ,
@@ -59,6 +61,10 @@ class Observe(Leaf):
         "/model": Access.WRITE,
         "/history": Access.WRITE,
     }
+
+    def __init__(self, *, name: str, history: str = "append", remap: Mapping[str, str] | None = None) -> None:
+        super().__init__(name=name, remap=remap)
+        self.replace_last = history == "replace"
 
     def update(self) -> Status:
         # Imported here: perception loads scipy's spatial and graph modules, which loading or
@@ -80,6 +86,8 @@ class Observe(Leaf):
         model = HybridModel.build(perception, template)
         difference = model.difference
         history = list(self.read_optional("/history", []))
+        if self.replace_last and history:
+            history.pop()
         history.append(difference)
         self.write("/perception", perception)
         self.write("/model", model)

@@ -58,7 +58,17 @@ Where the paper is silent leobt decides, and says so here:
   6 mm; 12 mm costs PUF-250 and SCF-250 1.2-2.2 mm of e). A real gripper has the same
   problem; after the release the foam relaxes towards the wall (the report's similarity and e
   say what the inset costs). p^L's index k and the
-  template itself are unchanged.
+  template itself are unchanged;
+- "two candidate points along the object": the one before p^L lies on the part already laid
+  on the template, so it is the template point; the one after p^L is where the object, still
+  held, leaves the jaws, and a stiff rod leaves them straight along the tangent at p^L; it
+  does not yet follow the template's next semicircle. So p^F after p^L is δ_f along that
+  tangent (PEF-972's cycle 3 on MuJoCo: the template point p*_127 on the inner semicircle lay
+  20 mm beside the rod and the press missed it; the tail, freed at the release, sprang up);
+- p^F's yaw turns the closed jaws across the object (``gripper_yaw_across``): along it, the
+  jaws' 18 mm wide underside pressed 6 mm off a round rod's crest met it with one finger, on
+  its flank, and pushed it sideways until it slipped out (PEF-972's cycle 2 on MuJoCo, 2 s
+  after the release); across it, the 30 mm length spans the crest.
 """
 
 from __future__ import annotations
@@ -104,6 +114,7 @@ class ReferencePoints:
     active: Arm
     is_end: bool  # p^L is the template's last point: this cycle places the object's end
     grasp_heading: float = 0.0  # P^O's tangent at p^G towards the free end (rad, full turn)
+    pressing: Pose4 | None = None  # x* of a last press where the packed object stands raised (plan_press)
 
     def carried_yaws(self, template: Template) -> np.ndarray:
         """θ per template point for carrying the object held at p^G along the template: the
@@ -120,6 +131,20 @@ def _yaw_at(frames: np.ndarray, index: int) -> float:
     """The gripper's θ from the frame at an index (the last point uses the frame before it)."""
     frame = frames[min(index, len(frames) - 1)]
     return gripper_yaw(np.array([np.cos(frame_yaw(frame)), np.sin(frame_yaw(frame))]))
+
+
+def straight_ahead(template: Template, frames: np.ndarray, k: int, distance_m: float) -> np.ndarray:
+    """The point ``distance_m`` from p*_k along the template's tangent there, towards p*_M."""
+    heading = frame_yaw(frames[min(k, len(frames) - 1)])
+    point = np.array(template.points[k], dtype=float)
+    point[:2] += distance_m * np.array([np.cos(heading), np.sin(heading)])
+    return point
+
+
+def gripper_yaw_across(theta: float) -> float:
+    """The yaw that turns closed jaws across the object: their 30 mm length, not their 18 mm
+    width, spans the rod, so a press a few mm off its crest still pushes down on it."""
+    return gripper_yaw(np.array([-np.sin(theta), np.cos(theta)]))
 
 
 def end_index(template: Template, end_margin_m: float) -> int:
@@ -228,8 +253,11 @@ def reference_points(
     grasp_yaw = _yaw_at(skeleton_frames, g)
     placing_yaw = _yaw_at(frames, k)
     p_l = inset_from_walls(template.points[k], placing_yaw, template, params)
-    fixing_yaw = _yaw_at(frames, f)
-    p_f = inset_from_walls(template.points[f], fixing_yaw, template, params, closed=True)
+    fixing_point, fixing_yaw = template.points[f], _yaw_at(frames, f)
+    if f > k:  # ahead of p^L the object is not laid yet: it leaves the jaws straight
+        fixing_point, fixing_yaw = straight_ahead(template, frames, k, params.delta_f_m), placing_yaw
+    fixing_yaw = gripper_yaw_across(fixing_yaw)
+    p_f = inset_from_walls(fixing_point, fixing_yaw, template, params, closed=True)
     return ReferencePoints(
         k=k,
         f=f,

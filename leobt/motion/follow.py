@@ -148,12 +148,14 @@ def reset_waypoints(
     initial: np.ndarray,
     box: Box,
     wall_clearance_m: float = DEFAULT_WALL_CLEARANCE_M,
+    travel_height_m: float = 0.0,
 ) -> np.ndarray:
-    """Reset: up first, across, then down to the initial pose x(t0), so the tool passes
-    above the rims (h_B + clearance) and both poses' heights whatever the walls in between."""
+    """Reset: up first, across, then down to the initial pose x(t0) (or any goal), so the tool
+    passes above the rims (h_B + clearance), both poses' heights and ``travel_height_m``
+    whatever the walls in between."""
     start = np.asarray(current, dtype=float).reshape(-1)
     goal = np.asarray(initial, dtype=float).reshape(-1)
-    safe = max(start[2], goal[2], box.height_m + wall_clearance_m)
+    safe = max(start[2], goal[2], box.height_m + wall_clearance_m, travel_height_m)
     path = [start, [*start[:2], safe, start[3]], [*goal[:2], safe, goal[3]], goal]
     return _distinct(np.array(path, dtype=float))
 

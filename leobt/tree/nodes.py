@@ -19,6 +19,7 @@ from leobt.behaviors.motion import Approach, Fix, Hover, Leave, Reset
 from leobt.behaviors.observe import BuildTemplate, ObjectAtRest, Observe
 from leobt.behaviors.references import PlanReferences
 from leobt.behaviors.roles import ActiveIsNearest, ChooseActiveArm, SwapRoles
+from leobt.behaviors.settle import ObjectLiesFlat, PlanPress
 from leobt.behaviors.timeout import Timeout
 from leobt.errors import did_you_mean
 from leobt.tree.params import Param
@@ -26,7 +27,8 @@ from leobt.tree.registry import NodeType, register
 from leobt.tree.spec import NodeSpec
 
 ARM = Param("arm", "choice", "which arm: the active r, the assistant r̄, or a fixed one", choices=("active", "assistant", "left", "right"))
-TARGET = Param("target", "choice", "the reference point: grasp p^G, place p^L or fix p^F", choices=("grasp", "place", "fix"))
+TARGETS = ("grasp", "place", "fix", "press")
+TARGET = Param("target", "choice", "the reference point: grasp p^G, place p^L, fix p^F, or a last press (plan_press)", choices=TARGETS)
 DELTA_H = Param("delta_h_m", "number", "Δh: Hover's height above the reference", 0.08, minimum=0.0, exclusive_minimum=True, maximum=0.5, unit="m")
 DELTA_F = Param("delta_f_m", "number", "Δf: Fix's height above z* (the object's surface, less a press)", 0.012, minimum=-0.1, maximum=0.2, unit="m")
 RISE = Param(
@@ -38,6 +40,11 @@ DEPTH = Param(
     "depth_m", "number", "Approach: how much below z* to go where the object is in the air (never below a centre "
     "line on the floor, d_O/2, or near a wall on the rim): the jaws enclose a tail whose z* reads high", 0.0,
     minimum=0.0, maximum=0.05, unit="m",
+)
+ROUTE = Param(
+    "route", "choice", "Hover: follow the curve at Δh (the paper's follow mode), or go over it: up to z(t0), across, "
+    "down to Δh above the reference (the assistant's way to p^F: the carried object no longer lies where it was seen)",
+    "follow", choices=("follow", "over"),
 )
 PRIMITIVES = ("hover", "approach", "fix", "leave", "reset")
 TARGETED = ("hover", "approach", "fix")
@@ -156,7 +163,7 @@ for close in (False, True):
     ))
 register(NodeType(
     "hover", "action", "Hover: Δh above a reference, following the object's curve P^O (grasp) or the template (place, fix).",
-    (ARM, TARGET, DELTA_H), _leaf(Hover), keys=tuple(Hover.KEYS), needs=MOTION, label=_targeted("hover"),
+    (ARM, TARGET, DELTA_H, ROUTE), _leaf(Hover), keys=tuple(Hover.KEYS), needs=MOTION, label=_targeted("hover"),
 ))
 register(NodeType(
     "approach", "action", "Approach: down to z*, the object's centre line at the reference, at the current x, y.",
@@ -202,6 +209,7 @@ def _build_movement(spec: NodeSpec, children: list[Behaviour]) -> Behaviour:
         options["target"] = params["target"]
     if primitive == "hover":
         options["delta_h_m"] = params["delta_h_m"]
+        options["route"] = params["route"]
     if primitive == "leave":
         options["rise"] = params["rise"]
     if primitive == "fix":
@@ -222,12 +230,13 @@ register(NodeType(
         ARM,
         Param("gripper", "choice", "G: the gripper primitive first (keep: leave the gripper as it is)", choices=("open", "close", "keep")),
         Param("primitive", "choice", "A: the end-effector primitive", choices=PRIMITIVES),
-        Param("target", "choice", "the reference point of hover, approach and fix", None, choices=("grasp", "place", "fix"), nullable=True),
+        Param("target", "choice", "the reference point of hover, approach and fix", None, choices=TARGETS, nullable=True),
         HOLD,
         DELTA_H,
         DELTA_F,
         DEPTH,
         RISE,
+        ROUTE,
     ),
     _build_movement,
     keys=tuple(Hover.KEYS),
@@ -249,7 +258,10 @@ register(NodeType(
 ))
 register(NodeType(
     "observe", "action", "Capture a top-view frame, perceive P and P^O, update the hybrid model and append e to the history.",
-    (), _leaf(Observe), keys=tuple(Observe.KEYS), needs=frozenset({Capability.CAMERA}),
+    (
+        Param("history", "choice", "append e to the history (a new cycle's look), or replace the last entry (a look again within a cycle, after the object moved)", "append", choices=("append", "replace")),
+    ),
+    _leaf(Observe), keys=tuple(Observe.KEYS), needs=frozenset({Capability.CAMERA}),
 ))
 register(NodeType(
     "object_at_rest", "condition", "SUCCESS when two frames a short time apart see P^O in the same place; FAILURE naming how far it moved.",
@@ -289,6 +301,14 @@ register(NodeType(
     "nothing_outside_box", "condition", "SUCCESS when the last observation sees no object left outside the box.",
     (Param("max_outside_m", "number", "skeleton length outside the box still counted as nothing", 0.01, minimum=0.0, maximum=1.0, unit="m"),),
     _leaf(NothingOutsideBox), keys=tuple(NothingOutsideBox.KEYS),
+))
+register(NodeType(
+    "object_lies_flat", "condition", "SUCCESS when no part of the packed object stands more than tolerance_m above its one layer (the last observation).",
+    (Param("tolerance_m", "number", "how far the packed object may stand above its layer (its top d_O above the floor)", 0.012, minimum=0.0, maximum=0.2, unit="m"),), _leaf(ObjectLiesFlat), keys=tuple(ObjectLiesFlat.KEYS),
+))
+register(NodeType(
+    "plan_press", "action", "Plan a last press (target: press): above the most raised place of the packed object, at its layer's height, closed jaws across the template; FAILURE without packed points.",
+    (), _leaf(PlanPress), keys=tuple(PlanPress.KEYS),
 ))
 register(NodeType(
     "e_converged", "condition", "SUCCESS when the last shape difference e is within tolerance of e* = d_O/2.",

@@ -20,7 +20,7 @@ STATUS_COLOURS = {"SUCCESS": "#9be39b", "FAILURE": "#f2918c", "RUNNING": "#ffd86
 FORMATS = ("svg", "png", "dot")
 _SYMBOLS = {"sequence": "→", "selector": "?", "parallel": "⇉", "loop_until": "↻"}
 _ROLES = {"active": "r", "assistant": "r̄", "left": "Left", "right": "Right"}
-_POINTS = {"grasp": "p^G", "place": "p^L", "fix": "p^F"}
+_POINTS = {"grasp": "p^G", "place": "p^L", "fix": "p^F", "press": "p^P"}
 
 
 class RenderError(LeobtError):

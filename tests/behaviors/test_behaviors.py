@@ -83,26 +83,34 @@ def test_grasp_ends_holding_the_object_at_the_initial_height(scenario, tmp_path,
     assert backend.gripper_closed(L)
 
 
-def test_change_fixes_with_the_active_arm_resets_the_assistant_and_swaps_roles(scenario, tmp_path, planned):
-    backend = ScriptedBackend(scenario)
+def test_change_fixes_with_the_active_arm_resets_the_assistant_swaps_roles_and_looks_again(scenario, tmp_path, planned):
+    beside = render(scenario.camera.K, scenario.camera.T_box_camera, (scenario.camera.height, scenario.camera.width),
+                    [Rod(scenario.start_centreline(100), scenario.leo.section)], box=scenario.box, seed=1)
+    backend = ScriptedBackend(scenario, frames=[beside])
+    Blackboard.set("/history", ["the cycle's look"])
     run_until_done(tree_from_yaml(cycle_tree("change.yaml"), tmp_path, backend), backend)
-    assert backend.calls == CHANGE
+    assert [call for call in backend.calls if call[0] != "capture"] == CHANGE
     assert (Blackboard.get("/active"), Blackboard.get("/assistant")) == (R, L)
     assert backend.pose(R).as_array() == pytest.approx(backend.home_pose(R).as_array())
     assert backend.pose(L).z == pytest.approx(planned.placing.z + 0.012)  # Fix: z* + Δf
+    # once the roles are swapped, the object is seen again at rest (two frames, then the
+    # observation), and that look replaces the cycle's last one in the history
+    assert backend.calls[-3:] == [("capture", None, "")] * 3
+    history = Blackboard.get("/history")
+    assert len(history) == 1 and history[0].s == 0
 
 
 def frames(scenario) -> list:
     """Top views of: the rod straight beside the box; half packed along the Spiral, the rest
-    leaving over the +x wall towards the Right arm; fully packed along the Spiral (e = e*).
-    Each look after a cycle sees its view three times (object_at_rest's two frames, then
-    observe's), each with its own noise."""
+    leaving over the +x wall towards the Right arm (seen after cycle 1, and again after the
+    change); fully packed along the Spiral (e = e*). Each look sees its view three times
+    (object_at_rest's two frames, then observe's), each with its own noise."""
     template = spiral_template(scenario.box, scenario.leo)
     camera, section, d = scenario.camera, scenario.leo.section, scenario.leo.width_m
     half = template.points[template.arclength <= 0.5]
     tail = np.column_stack([np.linspace(half[-1, 0], 0.5, 40), np.full(40, half[-1, 1])])
     leaving = drape_over_rim(np.vstack([half[:, :2], tail[1:]]), scenario.box, d)
-    rods = [scenario.start_centreline(100)] + [leaving] * 3 + [template.points] * 3
+    rods = [scenario.start_centreline(100)] + [leaving] * 6 + [template.points] * 3
     shape = (camera.height, camera.width)
     return [render(camera.K, camera.T_box_camera, shape, [Rod(r, section)], box=scenario.box, seed=k) for k, r in enumerate(rods)]
 
@@ -115,12 +123,13 @@ def test_pack_loops_the_four_behaviors_until_nothing_is_outside_and_e_converges(
     calls = [call for call in backend.calls if call[0] != "capture"]
     # cycle 1 by Left; then Right is nearer to what is left: change; cycle 2 by Right
     swapped = [(name, {L: R, R: L}.get(arm, arm), detail) for name, arm, detail in GRASP + PLACE + RELEASE]
-    # then both arms leave the view (Right, active, resets; Left, pressing, leaves, opens, resets)
+    # the packed object lies flat (no last press); then both arms leave the view (Right, active,
+    # resets; Left, pressing, leaves, opens, resets)
     clear_view = [motion(R), motion(L), gripper(L, "open"), motion(L)]
     assert calls == GRASP + PLACE + RELEASE + CHANGE + swapped + clear_view
-    # before each cycle, after the last one (each look after a cycle: two at-rest frames and the
-    # observation), and with the view clear
-    assert backend.captures == 1 + 3 + 3 + 1
+    # before each cycle, after each cycle and again after the change (each look: two at-rest
+    # frames and the observation), and with the view clear
+    assert backend.captures == 1 + 3 + 3 + 3 + 1
     assert Blackboard.get("/cycle") == 2
     history_e = Blackboard.get("/history")
     assert [round(d.s / d.m, 1) for d in history_e][0] == 0.0 and history_e[-1].s == history_e[-1].m

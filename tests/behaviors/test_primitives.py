@@ -264,3 +264,18 @@ def test_carrying_round_the_box_end_turns_the_held_object_half_a_turn(scenario, 
     turn = backend.pose(Arm.LEFT).theta - refs.grasping.theta
     assert turn == pytest.approx(-math.pi, abs=0.5)
     assert math.remainder(backend.pose(Arm.LEFT).theta - refs.placing.theta, math.pi) == pytest.approx(0.0, abs=1e-6)
+
+
+def test_hover_over_rises_to_the_initial_height_crosses_and_descends_onto_the_reference(scenario, tmp_path, planned):
+    # the assistant at a press low in the box goes to p^F over the box, not along the template
+    backend = ScriptedBackend(scenario)
+    backend.poses[Arm.RIGHT] = Pose4(-0.06, 0.06, 0.02, 0.0)
+    run_until_done(tree_from_yaml("root:\n  hover: {arm: assistant, target: fix, route: over}\n", tmp_path, backend), backend)
+    p_f = planned.fixing
+    end = backend.pose(Arm.RIGHT)
+    assert end.as_array() == pytest.approx([p_f.x, p_f.y, p_f.z + 0.08, p_f.theta], abs=1e-6)
+    path = backend.commands[Arm.RIGHT].trajectory.samples(100.0).position
+    z0 = backend.home_pose(Arm.RIGHT).z
+    moving = np.linalg.norm(path[:, :2] - path[0, :2], axis=1) > 1e-3  # once it has left its start
+    arrived = np.linalg.norm(path[:, :2] - [p_f.x, p_f.y], axis=1) < 1e-3
+    assert path[moving & ~arrived, 2].min() >= z0 - 1e-3  # the whole crossing at z(t0)

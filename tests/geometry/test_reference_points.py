@@ -185,3 +185,27 @@ def test_carried_yaws_follow_the_template_heading_from_the_grasp():
     quarter = int(np.argmin(np.abs(template.points[:80, 1])))
     assert yaws[quarter] - yaws[0] == pytest.approx(-math.pi / 2, abs=0.1)
     assert np.all(np.abs(np.diff(yaws)) < 0.5)  # continuous: no jump of π between neighbours
+
+
+def test_a_fixing_point_ahead_of_p_l_lies_straight_along_its_tangent_with_the_jaws_across():
+    # Right's third cycle for PEF-972: p^L on the +x semicircle's end; the assistant (Left) side
+    # is ahead of it, where the held rod leaves the jaws straight, not yet on the inner loop.
+    template = spiral_template(BOX, PEF, points=150)
+    refs = reference_points(template, 100, straight_skeleton(0.3), Arm.RIGHT, PARAMS, previous_k=63)
+    assert refs.f > refs.k
+    tangent = template.points[refs.k + 1, :2] - template.points[refs.k - 1, :2]
+    heading = np.arctan2(tangent[1], tangent[0])
+    offset = refs.fixing.position[:2] - template.points[refs.k, :2]
+    assert np.linalg.norm(offset) == pytest.approx(PARAMS.delta_f_m, abs=1e-9)
+    assert abs(np.degrees(np.arctan2(offset[1], offset[0]) - heading)) < 3.0  # along the tangent, towards p*_M
+    # closed jaws across the rod there: the tool's x-axis perpendicular to the tangent
+    assert abs(np.cos(refs.fixing.theta - heading)) < 0.05  # within 3° of a right angle
+
+
+def test_a_fixing_point_behind_p_l_is_the_template_point_with_the_jaws_across():
+    template = spiral_template(BOX, PEF, points=150)
+    refs = reference_points(template, 0, straight_skeleton(PEF.length_m), Arm.LEFT, PARAMS)
+    assert refs.f < refs.k
+    assert refs.fixing.position[:2] == pytest.approx(template.points[refs.f, :2], abs=0.02)  # up to the wall inset
+    tangent = template.points[refs.f + 1, :2] - template.points[refs.f - 1, :2]
+    assert abs(np.cos(refs.fixing.theta - np.arctan2(tangent[1], tangent[0]))) < 0.05

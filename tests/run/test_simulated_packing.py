@@ -1,6 +1,7 @@
 """A whole packing run on each simulator, with the same tree file: trees/pack.yaml.
 
-A short soft rod (PUF-250, d_O = 30 mm) in the larger box of the paper (314x232x80): the
+A short rod (SCF-250, the silicone foam tube, d_O = 34 mm) in the larger box of the paper
+(314x232x80): the
 template needs one cycle for it, perhaps two (the first cycle always drags the first end in
 at the first crossing; a tail short enough falls in with it). The run must really pack: the
 report's success, at most the planned cycles, e within the tree's tolerance of e* = d_O/2,
@@ -20,9 +21,13 @@ from leobt.run.session import RunOptions, run_packing
 from leobt.scenario import Scenario
 
 TREE = Path(__file__).resolve().parents[2] / "trees" / "pack.yaml"
-OBJECT, BOX = "PUF-250", "314x232x80"
+OBJECT, BOX = "SCF-250", "314x232x80"
+# Not PUF-250: its square section puts e 13 % over e* even laid exactly on the template
+# (the top face's corners are farther from the centre line than d_O/2), and its end, placed
+# 20 mm in from the wall (p^L's inset for the fingers), leaves it at 18.4-19.7 mm against the
+# 18.75 mm tolerance, one side or the other of it by engine and camera.
 E_TOLERANCE = 0.25  # pack.yaml's e_converged tolerance: |e − e*| ≤ 25 % of e*
-MAX_SIM_TIME_S = 60.0  # the run needs ~18 s of simulated time; a stuck run ends here
+MAX_SIM_TIME_S = 60.0  # the run needs ~30 s of simulated time; a stuck run ends here
 
 ENGINES = ["mujoco", "pybullet"]
 

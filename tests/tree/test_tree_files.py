@@ -43,7 +43,7 @@ def test_pack_is_the_papers_loop_over_the_four_behaviors():
     assert loop.type == "loop_until" and loop.children[0].type == "nothing_outside_box"
     cycle = [child.name for child in spec.node("pack/cycles/cycle").children]
     assert cycle[2:5] == ["grasp", "place", "release"]
-    assert [node.subtree.name for node in spec.walk() if node.subtree] == ["grasp.yaml", "place.yaml", "release.yaml", "change.yaml"]
+    assert [node.subtree.name for node in spec.walk() if node.subtree] == ["grasp.yaml", "place.yaml", "release.yaml", "change.yaml", "press.yaml"]
     assert spec.root.children[-1].type == "e_converged"
     assert required_capabilities(spec) == {Capability.MOTION, Capability.GRIPPER, Capability.CAMERA}
 
@@ -53,9 +53,11 @@ def test_a_backend_without_a_camera_is_refused_naming_the_node():
     with pytest.raises(CapabilityError) as caught:
         check_capabilities(spec, {Capability.MOTION, Capability.GRIPPER}, "backend 'blind'")
     lines = str(caught.value).splitlines()
-    # the three observe nodes (first look, each cycle's look, final look) and the look's object_at_rest
-    assert len(lines) == 4
-    assert all(("observe" in line or "object_at_rest" in line) and "needs camera, which backend 'blind' lacks" in line and "pack.yaml:" in line for line in lines)
+    # the four observe nodes (first look, each cycle's look, the look again after a change, final
+    # look) and the two looks' object_at_rest
+    assert len(lines) == 6
+    assert all(("observe" in line or "object_at_rest" in line) and "needs camera, which backend 'blind' lacks" in line for line in lines)
+    assert sum("pack.yaml:" in line for line in lines) == 4 and sum("change.yaml:" in line for line in lines) == 2
 
 
 def test_the_schema_refuses_what_the_loader_refuses():
@@ -77,7 +79,7 @@ def test_nodes_json_lists_every_type_with_its_parameters(capsys):
     records = {record["type"]: record for record in json.loads(capsys.readouterr().out)}
     assert set(records) == set(registry())
     hover = {param["name"]: param for param in records["hover"]["params"]}
-    assert hover["delta_h_m"]["default"] == 0.08 and hover["target"]["choices"] == ["grasp", "place", "fix"]
+    assert hover["delta_h_m"]["default"] == 0.08 and hover["target"]["choices"] == ["grasp", "place", "fix", "press"]
     assert records["observe"]["capabilities"] == ["camera"]
 
 

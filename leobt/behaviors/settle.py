@@ -1,0 +1,72 @@
+"""A last press before the final look: push down where the packed object stands raised.
+
+When nothing is left outside, the paper's planner stops and e should have converged to e*.
+An elastic rod carried round a box end can instead rest with its bend propped up a wall, or a
+loop lifted off the floor, and e stays high (PUF-558 in 270x207x80 on MuJoCo: e 31 mm against
+e* = 15). ObjectLiesFlat checks the last observation; PlanPress places the press x* above the
+most raised place, at the layer's height (the centre line's z on the template), with the closed
+jaws across the template there; the tree then runs the paper's Fix there with a free arm.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import ClassVar
+
+import numpy as np
+from py_trees.common import Access, Status
+
+from leobt.behaviors.base import Leaf
+from leobt.geometry.frames import frame_yaw, template_frames
+from leobt.geometry.pose import Pose4
+from leobt.geometry.raised import RaisedPlace, most_raised
+from leobt.geometry.reference_points import ReferenceParameters, gripper_yaw_across, inset_from_walls
+
+
+class _RaisedLeaf(Leaf):
+    """Reads the last observation's packed points P and the template."""
+
+    KEYS: ClassVar[Mapping[str, Access]] = {"/perception": Access.READ, "/model": Access.READ}
+
+    def raised(self) -> RaisedPlace | None:
+        assert self.context is not None
+        template = self.read("/model").template
+        return most_raised(self.read("/perception").inside_points, template.points, self.context.scenario.leo.width_m)
+
+
+class ObjectLiesFlat(_RaisedLeaf):
+    """SUCCESS when no part of the packed object stands more than ``tolerance_m`` above its layer."""
+
+    def __init__(self, *, name: str, tolerance_m: float, remap: Mapping[str, str] | None = None) -> None:
+        super().__init__(name=name, remap=remap)
+        self.tolerance_m = tolerance_m
+
+    def update(self) -> Status:
+        place = self.raised()
+        if place is None or place.excess_m <= self.tolerance_m:
+            height = 0.0 if place is None else place.excess_m
+            return self.succeed(f"the packed object lies flat: at most {height * 1e3:.1f} mm above its layer")
+        return self.fail(f"the packed object stands {place.excess_m * 1e3:.1f} mm above its layer at "
+                         f"[{place.xy[0] * 1e3:.1f}, {place.xy[1] * 1e3:.1f}] mm")
+
+
+class PlanPress(_RaisedLeaf):
+    """/refs.pressing: x* above the most raised place of the packed object, at its layer's
+    height, the closed jaws across the template, inset from the walls as p^F is."""
+
+    KEYS: ClassVar[Mapping[str, Access]] = {**_RaisedLeaf.KEYS, "/refs": Access.WRITE}
+
+    def update(self) -> Status:
+        place = self.raised()
+        refs = self.read_optional("/refs")
+        if place is None or refs is None:
+            return self.fail("nothing to press: no packed points or no reference points planned yet")
+        template = self.read("/model").template
+        heading = frame_yaw(template_frames(template.points)[min(place.template_index, template.count - 2)])
+        yaw = gripper_yaw_across(heading)
+        point = np.array([*place.xy, template.points[place.template_index, 2]])
+        point = inset_from_walls(point, yaw, template, ReferenceParameters(), closed=True)
+        pose = Pose4(point[0], point[1], point[2], yaw)
+        self.write("/refs", dataclasses.replace(refs, pressing=pose))
+        return self.succeed(f"press at {pose}: the object stands {place.excess_m * 1e3:.1f} mm above its layer there")

@@ -1,0 +1,46 @@
+"""Where the packed object stands above its layer: the place a last press should push down.
+
+The template lays the whole object in one layer, its top d_O above the floor. An elastic rod
+carried round a box end can end with its bend propped up a wall (held there by friction: PUF-558
+in 270x207x80 on MuJoCo, 40 mm up the −x wall, e twice e*), or a loop lifted off the floor. The
+packed points P are binned in top-view cells; a cell's excess is its mean height above the
+layer's top at the nearest template point; the most raised cell is where to press.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+
+@dataclass(frozen=True)
+class RaisedPlace:
+    """The most raised cell of the packed object: its centre (x, y), the nearest template
+    index, and how far (m) the object's top stands above the layer there."""
+
+    xy: np.ndarray
+    template_index: int
+    excess_m: float
+
+
+def most_raised(inside_points: np.ndarray, template_points: np.ndarray, width_m: float, cell_m: float = 0.02) -> RaisedPlace | None:
+    """The cell of P (n, 3; z the object's top surface) standing highest above the template's
+    layer (template z is the centre line, so the layer's top is z + d_O/2); None without P."""
+    points = np.asarray(inside_points, dtype=float).reshape(-1, 3)
+    template = np.asarray(template_points, dtype=float)
+    if len(points) == 0:
+        return None
+    nearest = cKDTree(template[:, :2]).query(points[:, :2])[1]
+    excess = points[:, 2] - (template[nearest, 2] + width_m / 2)
+    _, cell, counts = np.unique(np.floor(points[:, :2] / cell_m).astype(np.int64), axis=0, return_inverse=True, return_counts=True)
+    cell = cell.reshape(-1)
+    mean_excess = np.bincount(cell, excess) / counts
+    if not (counts >= 5).any():
+        return None
+    best = int(np.argmax(np.where(counts >= 5, mean_excess, -np.inf)))  # a few stray points are no place
+    members = cell == best
+    xy = points[members, :2].mean(axis=0)
+    index = int(cKDTree(template[:, :2]).query(xy)[1])
+    return RaisedPlace(xy=xy, template_index=index, excess_m=float(mean_excess[best]))

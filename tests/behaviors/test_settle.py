@@ -1,0 +1,66 @@
+"""The last press: object_lies_flat reads the packed points P against the template's layer, and
+plan_press puts x* over the most raised place, down at the layer (not at the raised top)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from py_trees.blackboard import Blackboard
+from scripted_backend import ScriptedBackend
+from ticking import run_until_done, tree_from_yaml
+
+from leobt.arms import Arm
+from leobt.geometry.reference_points import reference_points
+from leobt.geometry.template import spiral_template
+from leobt.perception.hybrid_model import HybridModel
+from leobt.perception.pipeline import Perception
+
+
+def packed_top(template, width_m: float, bump_at: int | None = None, bump_m: float = 0.0) -> np.ndarray:
+    """Top-surface points of the object laid on the template (a 5 mm grid across it), with
+    the part within 30 mm of template point ``bump_at`` raised by ``bump_m``."""
+    line = template.points
+    across = np.linspace(-width_m / 3, width_m / 3, 5)
+    tangent = np.gradient(line[:, :2], axis=0)
+    normal = np.column_stack([-tangent[:, 1], tangent[:, 0]]) / np.linalg.norm(tangent, axis=1)[:, None]
+    points = np.concatenate([np.column_stack([line[:, :2] + a * normal, line[:, 2] + width_m / 2]) for a in across])
+    if bump_at is not None:
+        near = np.linalg.norm(points[:, :2] - line[bump_at, :2], axis=1) < 0.03
+        points[near, 2] += bump_m
+    return points
+
+
+def observed(scenario, inside: np.ndarray) -> None:
+    template = spiral_template(scenario.box, scenario.leo)
+    perception = Perception(True, "", inside_points=inside)
+    Blackboard.set("/perception", perception)
+    Blackboard.set("/model", HybridModel.build(perception, template))
+    skeleton = scenario.start_centreline(60)
+    Blackboard.set("/refs", reference_points(template, 0, skeleton, Arm.LEFT))
+
+
+def test_an_object_laid_on_the_template_lies_flat(scenario, tmp_path):
+    template = spiral_template(scenario.box, scenario.leo)
+    observed(scenario, packed_top(template, scenario.leo.width_m))
+    backend = ScriptedBackend(scenario)
+    tree = tree_from_yaml("root:\n  object_lies_flat: {tolerance_m: 0.012}\n", tmp_path, backend)
+    assert run_until_done(tree, backend)[-1]["object_lies_flat"] == "SUCCESS"
+
+
+def test_a_raised_bend_fails_the_check_and_the_press_goes_over_it_down_to_the_layer(scenario, tmp_path):
+    template = spiral_template(scenario.box, scenario.leo)
+    bend = int(np.argmin(template.points[:, 0]))  # the −x semicircle's apex, by the end wall
+    observed(scenario, packed_top(template, scenario.leo.width_m, bump_at=bend, bump_m=0.04))
+    backend = ScriptedBackend(scenario)
+    tree = tree_from_yaml("root:\n  object_lies_flat: {tolerance_m: 0.012}\n", tmp_path, backend)
+    history = run_until_done(tree, backend)
+    assert history[-1]["object_lies_flat"] == "FAILURE"
+    assert "40" in tree.root.feedback_message or "39" in tree.root.feedback_message  # mm above the layer
+    run_until_done(tree_from_yaml("root:\n  plan_press\n", tmp_path, backend), backend)
+    press = Blackboard.get("/refs").pressing
+    apex = template.points[bend]
+    assert np.linalg.norm(press.position[:2] - apex[:2]) < 0.02  # over the raised place (inset from the wall)
+    assert -scenario.box.length_m / 2 < press.x - 0.015  # the closed jaws clear the end wall
+    assert press.z == pytest.approx(apex[2])  # down to the layer's centre line, not the raised top
+    # the jaws' length lies across the template: along i_B at the −x apex, where it runs along j_B
+    assert abs(np.cos(press.theta)) > 0.98
