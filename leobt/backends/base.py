@@ -76,6 +76,10 @@ class Backend(Protocol):
     box: Box
     control_period_s: float
     motion_limits: MotionLimits
+    gripper_size_m: tuple[float, float]
+    """(radius, height): a gripper's body around its tool point, as a vertical cylinder that
+    reaches this far horizontally and this high above it (palm and coupling, not the arm), so
+    one arm's path can keep clear of the other's gripper."""
 
     def start_motion(self, arm: Arm, trajectory: Trajectory) -> None:
         """Start following a time-parameterized trajectory; progress through command_status."""

@@ -41,6 +41,13 @@ TARGETS = {"grasp": "grasping", "place": "placing", "fix": "fixing", "press": "p
 """A primitive's target name → the ReferencePoints field holding its pose x*."""
 
 
+GRIPPER_CLEARANCE_M = 0.02
+"""Room kept between the two grippers' bodies, horizontally."""
+FINGERTIP_CLEARANCE_M = 0.03
+"""How far above the other gripper's top this arm's tool point passes: its fingertips reach up
+to 0.6·d_O/2 below it (29 mm for the 98 mm pillow)."""
+
+
 class EndEffectorMotion(ArmCommand):
     """A motion primitive: subclasses plan the trajectory from the arm's measured pose."""
 
@@ -58,6 +65,13 @@ class EndEffectorMotion(ArmCommand):
             raise InputError(f"blackboard key {self.remapped['/refs']} holds no {TARGETS[target]} pose")
         return pose
 
+    def other_gripper(self, arm: Arm) -> np.ndarray:
+        """The other arm's gripper as an obstacle for this one's path: x, y, the distance
+        within which the two bodies would meet, and the least tool height that passes over it."""
+        radius, height = self.backend.gripper_size_m
+        other = self.backend.pose(arm.other)
+        return np.array([[other.x, other.y, 2 * radius + GRIPPER_CLEARANCE_M, other.z + height + FINGERTIP_CLEARANCE_M]])
+
     def start(self, arm: Arm) -> str:
         trajectory = self.plan(arm, self.backend.pose(arm))
         self.backend.start_motion(arm, trajectory)
@@ -71,7 +85,9 @@ class Hover(EndEffectorMotion):
     above the box, where Leave goes), across, and down to Δh above the reference: the
     assistant's way to p^F, since the object the active arm has just carried no longer lies
     where it was seen, and its tail, held up, crosses the template (PEF-972's cycle 3 on
-    MuJoCo: the follow at Δh above the template ran into it and stopped 42 mm short of p^F)."""
+    MuJoCo: the follow at Δh above the template ran into it and stopped 42 mm short of p^F).
+    Either way the path goes over the other arm's gripper where it passes it (the carry to p^L
+    crossed the assistant's press: 12 of 50 bench runs ended with the grippers touching)."""
 
     PRIMITIVE = "hover"
     KEYS: ClassVar[Mapping[str, Access]] = {
@@ -106,7 +122,7 @@ class Hover(EndEffectorMotion):
             reference = self.reference(self.target)
             goal = [reference.x, reference.y, reference.z + self.delta_h_m, reference.theta]
             path = reset_waypoints(current.as_array(), np.array(goal), self.backend.box,
-                                   travel_height_m=self.backend.home_pose(arm).z)
+                                   travel_height_m=self.backend.home_pose(arm).z, obstacles=self.other_gripper(arm))
             return through_waypoints(path, self.backend.motion_limits)
         curve, index, entry = self.curve(current)
         yaw: float | np.ndarray = self.reference(self.target).theta
@@ -114,7 +130,7 @@ class Hover(EndEffectorMotion):
             yaw = self.read("/refs").carried_yaws(self.read("/model").template)
         return hover_follow(
             current.as_array(), curve, index, self.delta_h_m, self.backend.box, yaw, self.backend.motion_limits,
-            entry_index=entry,
+            entry_index=entry, obstacles=self.other_gripper(arm),
         )
 
 
@@ -182,13 +198,15 @@ class Leave(EndEffectorMotion):
 
 
 class Reset(EndEffectorMotion):
-    """a5 Reset: return to the initial pose x(t0), out of the top-view camera's way."""
+    """a5 Reset: return to the initial pose x(t0), out of the top-view camera's way (over the
+    other arm's gripper if it crosses it)."""
 
     PRIMITIVE = "reset"
     KEYS: ClassVar[Mapping[str, Access]] = ROLE_KEYS
 
     def plan(self, arm: Arm, current: Pose4) -> Trajectory:
-        path = reset_waypoints(current.as_array(), self.backend.home_pose(arm).as_array(), self.backend.box)
+        path = reset_waypoints(current.as_array(), self.backend.home_pose(arm).as_array(), self.backend.box,
+                               obstacles=self.other_gripper(arm))
         return through_waypoints(path, self.backend.motion_limits)
 
 

@@ -18,6 +18,7 @@ import numpy as np
 from py_trees.common import Access, Status
 
 from leobt.behaviors.base import Leaf
+from leobt.behaviors.motion import GRIPPER_CLEARANCE_M
 from leobt.geometry.frames import frame_yaw, template_frames
 from leobt.geometry.pose import Pose4
 from leobt.geometry.raised import RaisedPlace, most_raised
@@ -25,14 +26,21 @@ from leobt.geometry.reference_points import ReferenceParameters, gripper_yaw_acr
 
 
 class _RaisedLeaf(Leaf):
-    """Reads the last observation's packed points P and the template."""
+    """Reads the last observation's packed points P and the template; what lies where the
+    assistant still presses is left out (the object rises from under a press, and a second
+    gripper cannot press there: PEF-600's press went into the assistant's palm)."""
 
-    KEYS: ClassVar[Mapping[str, Access]] = {"/perception": Access.READ, "/model": Access.READ}
+    KEYS: ClassVar[Mapping[str, Access]] = {"/perception": Access.READ, "/model": Access.READ, "/assistant": Access.READ}
 
     def raised(self) -> RaisedPlace | None:
         assert self.context is not None
         template = self.read("/model").template
-        return most_raised(self.read("/perception").inside_points, template.points, self.context.scenario.leo.width_m)
+        points = np.asarray(self.read("/perception").inside_points, dtype=float).reshape(-1, 3)
+        backend = self.context.backend
+        assistant = backend.pose(self.read("/assistant"))
+        reach = 2 * backend.gripper_size_m[0] + GRIPPER_CLEARANCE_M
+        away = np.linalg.norm(points[:, :2] - assistant.position[:2], axis=1) > reach
+        return most_raised(points[away], template.points, self.context.scenario.leo.width_m)
 
 
 class ObjectLiesFlat(_RaisedLeaf):

@@ -53,13 +53,16 @@ def hover_follow_waypoints(
     tool_radius_m: float = 0.0,
     spacing_m: float = DEFAULT_SPACING_M,
     entry_index: int | None = None,
+    obstacles: np.ndarray | None = None,
 ) -> np.ndarray:
     """Waypoints (N, 4) from ``current`` [x, y, z, θ] to Δh above ``curve[target_index]``.
 
     ``curve`` (K, 3) is the skeleton's centre line or the template, in the box frame, in
     order; ``yaw`` is one θ for the whole follow or one per curve point (K,). The follow
     starts above the curve point nearest (horizontally) to the current position, or above
-    ``entry_index`` when given.
+    ``entry_index`` when given. ``obstacles`` (k, 4) are x, y, radius and the least tool height
+    within that radius (the other arm's gripper): pieces passing within it go over it, but for
+    the target itself, which the Hover must reach.
     """
     pose = np.asarray(current, dtype=float).reshape(-1)
     points = np.atleast_2d(np.asarray(curve, dtype=float))
@@ -80,8 +83,10 @@ def hover_follow_waypoints(
     entry = _nearest(points, pose) if entry_index is None else entry_index % count
     rim = box.height_m + wall_clearance_m
     band = tool_radius_m + wall_clearance_m
+    blocked = np.empty((0, 4)) if obstacles is None else np.asarray(obstacles, dtype=float).reshape(-1, 4)
     follow = _lift_over_walls(_follow(points, yaws, entry, target, hover_height_m, spacing_m), box, rim, band, wall_thickness_m)
-    transit = _transit(pose, follow[0], points, hover_height_m, box, rim, band, wall_thickness_m)
+    follow = _lift_over_obstacles(follow, blocked)
+    transit = _transit(pose, follow[0], points, hover_height_m, box, rim, band, wall_thickness_m, blocked)
     return np.vstack([transit[:-1], follow])
 
 
@@ -101,6 +106,7 @@ def hover_follow(
     tool_radius_m: float = 0.0,
     spacing_m: float = DEFAULT_SPACING_M,
     entry_index: int | None = None,
+    obstacles: np.ndarray | None = None,
 ) -> Trajectory:
     """The Hover primitive's trajectory along ``hover_follow_waypoints``, checked before it
     is returned: it keeps Δh/2 from the curve and ``wall_clearance_m`` from the walls (less
@@ -118,6 +124,7 @@ def hover_follow(
         tool_radius_m=tool_radius_m,
         spacing_m=spacing_m,
         entry_index=entry_index,
+        obstacles=obstacles,
     )
     trajectory = through_waypoints(path, limits, max_deviation_m, workspace)
     report = check_clearance(trajectory, curve, box, wall_thickness_m)
@@ -149,13 +156,18 @@ def reset_waypoints(
     box: Box,
     wall_clearance_m: float = DEFAULT_WALL_CLEARANCE_M,
     travel_height_m: float = 0.0,
+    obstacles: np.ndarray | None = None,
 ) -> np.ndarray:
     """Reset: up first, across, then down to the initial pose x(t0) (or any goal), so the tool
     passes above the rims (h_B + clearance), both poses' heights and ``travel_height_m``
-    whatever the walls in between."""
+    whatever the walls in between, and over the ``obstacles`` (as in hover_follow_waypoints)
+    its crossing passes."""
     start = np.asarray(current, dtype=float).reshape(-1)
     goal = np.asarray(initial, dtype=float).reshape(-1)
-    safe = max(start[2], goal[2], box.height_m + wall_clearance_m, travel_height_m)
+    blocked = np.empty((0, 4)) if obstacles is None else np.asarray(obstacles, dtype=float).reshape(-1, 4)
+    crossing = start[:2] + np.linspace(0.0, 1.0, 33)[:, None] * (goal[:2] - start[:2])
+    safe = max(start[2], goal[2], box.height_m + wall_clearance_m, travel_height_m,
+               float(_obstacle_height(crossing, blocked).max(initial=-np.inf)))
     path = [start, [*start[:2], safe, start[3]], [*goal[:2], safe, goal[3]], goal]
     return _distinct(np.array(path, dtype=float))
 
@@ -202,13 +214,15 @@ def _transit(
     rim: float,
     band: float,
     wall_thickness: float,
+    obstacles: np.ndarray,
 ) -> np.ndarray:
     """Waypoints from the current pose to the entry waypoint: straight when that is clear,
     else up, across at the height that clears everything below, and down."""
     length = float(np.linalg.norm(entry[:3] - pose[:3]))
     fractions = np.linspace(0.0, 1.0, max(2, math.ceil(length / _TRANSIT_STEP_M) + 1))
     leg = pose[:3] + fractions[:, None] * (entry[:3] - pose[:3])
-    required = _required_height(leg[:, :2], points, hover, box, rim, band, wall_thickness)
+    required = np.maximum(_required_height(leg[:, :2], points, hover, box, rim, band, wall_thickness),
+                          _obstacle_height(leg[:, :2], obstacles))
     if (leg[:, 2] >= required - 1e-9).all():
         return np.array([pose, entry])
     level = max(pose[2], entry[2], float(required.max()))
@@ -225,6 +239,29 @@ def _required_height(
     near = np.where(horizontal <= hover, points[None, :, 2] + hover / 2, -np.inf).max(axis=1)
     over_wall = _near_wall(xy, box, band, wall_thickness)
     return np.maximum(near, np.where(over_wall, rim, -np.inf))
+
+
+def _obstacle_height(xy: np.ndarray, obstacles: np.ndarray) -> np.ndarray:
+    """The least tool height over each (n, 2) position that clears the obstacles (−inf: none near)."""
+    if len(obstacles) == 0:
+        return np.full(len(xy), -np.inf)
+    horizontal = np.linalg.norm(xy[:, None, :] - obstacles[None, :, :2], axis=2)
+    return np.where(horizontal <= obstacles[None, :, 2], obstacles[None, :, 3], -np.inf).max(axis=1)
+
+
+def _lift_over_obstacles(path: np.ndarray, obstacles: np.ndarray) -> np.ndarray:
+    """Raise both ends of every piece passing within an obstacle's radius to its height, all
+    but the last waypoint (the Hover's target: a target within an obstacle cannot be helped)."""
+    if len(obstacles) == 0:
+        return path
+    out = path.copy()
+    fractions = np.linspace(0.0, 1.0, 9)
+    for k in range(len(out) - 1):
+        xy = out[k, :2] + fractions[:, None] * (out[k + 1, :2] - out[k, :2])
+        height = float(_obstacle_height(xy, obstacles).max())
+        ends = slice(k, k + 2) if k + 1 < len(out) - 1 else slice(k, k + 1)
+        out[ends, 2] = np.maximum(out[ends, 2], height)
+    return out
 
 
 def _near_wall(xy: np.ndarray, box: Box, band: float, wall_thickness: float) -> np.ndarray:

@@ -58,6 +58,7 @@ class ScriptedBackend:
     def __post_init__(self) -> None:
         self.box = self.scenario.box
         self.motion_limits = MotionLimits()
+        self.gripper_size_m = (0.047, 0.1)  # the simulated grippers' for PEF-38 in 270x207x80
         self.calls: list[tuple[str, Arm | None, str]] = []
         self.script: dict[Arm, list[Outcome]] = {arm: [] for arm in Arm}
         self.commands: dict[Arm, _Command | None] = {arm: None for arm in Arm}

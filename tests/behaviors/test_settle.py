@@ -10,6 +10,7 @@ from scripted_backend import ScriptedBackend
 from ticking import run_until_done, tree_from_yaml
 
 from leobt.arms import Arm
+from leobt.geometry.pose import Pose4
 from leobt.geometry.reference_points import reference_points
 from leobt.geometry.template import spiral_template
 from leobt.perception.hybrid_model import HybridModel
@@ -37,6 +38,8 @@ def observed(scenario, inside: np.ndarray) -> None:
     Blackboard.set("/model", HybridModel.build(perception, template))
     skeleton = scenario.start_centreline(60)
     Blackboard.set("/refs", reference_points(template, 0, skeleton, Arm.LEFT))
+    Blackboard.set("/active", Arm.LEFT)
+    Blackboard.set("/assistant", Arm.RIGHT)
 
 
 def test_an_object_laid_on_the_template_lies_flat(scenario, tmp_path):
@@ -64,3 +67,15 @@ def test_a_raised_bend_fails_the_check_and_the_press_goes_over_it_down_to_the_la
     assert press.z == pytest.approx(apex[2])  # down to the layer's centre line, not the raised top
     # the jaws' length lies across the template: along i_B at the −x apex, where it runs along j_B
     assert abs(np.cos(press.theta)) > 0.98
+
+
+def test_where_the_assistant_still_presses_nothing_is_pressed_again(scenario, tmp_path):
+    # the object rises from under the assistant's press; a second gripper cannot press there
+    template = spiral_template(scenario.box, scenario.leo)
+    bend = int(np.argmin(template.points[:, 0]))
+    observed(scenario, packed_top(template, scenario.leo.width_m, bump_at=bend, bump_m=0.04))
+    backend = ScriptedBackend(scenario)
+    apex = template.points[bend]
+    backend.poses[Arm.RIGHT] = Pose4(apex[0] + 0.02, apex[1], 0.02, 0.0)
+    tree = tree_from_yaml("root:\n  object_lies_flat: {tolerance_m: 0.012}\n", tmp_path, backend)
+    assert run_until_done(tree, backend)[-1]["object_lies_flat"] == "SUCCESS"

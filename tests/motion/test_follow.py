@@ -134,3 +134,27 @@ def test_a_hover_from_a_press_may_lift_off_through_the_centre_line():
     assert check_clearance(trajectory, template, BOX).object_m < 0.003
     end = trajectory.sample(trajectory.duration).position
     assert end[:3] == pytest.approx(template[79] + [0.0, 0.0, 0.08], abs=1e-6)
+
+
+def test_the_follow_goes_over_another_gripper_it_passes_and_still_ends_at_its_target():
+    # a template-like curve on the box floor; the other arm presses at x = 0, its gripper's top
+    # reaching 0.15 m: tool heights within its 0.1 m radius must clear 0.15 m
+    curve = np.column_stack([np.linspace(-0.12, 0.12, 49), np.full(49, -0.06), np.full(49, 0.019)])
+    obstacle = np.array([[0.0, -0.06, 0.1, 0.15]])
+    current = np.array([-0.12, -0.06, 0.2, 0.0])
+    path = hover_follow_waypoints(current, curve, 48, HOVER, BOX, 0.0, obstacles=obstacle)
+    trajectory = through_waypoints(path, LIMITS, 0.002)
+    samples = trajectory.samples(200.0).position
+    near = np.linalg.norm(samples[:, :2] - obstacle[0, :2], axis=1) <= obstacle[0, 2]
+    assert near.any() and samples[near, 2].min() >= obstacle[0, 3] - 0.002
+    assert np.allclose(path[-1, :3], curve[48] + [0, 0, HOVER])  # the target is not raised
+    plain = hover_follow_waypoints(current, curve, 48, HOVER, BOX, 0.0)
+    assert plain[1:, 2].max() < obstacle[0, 3]  # without it, the follow would pass through
+
+
+def test_reset_crosses_over_another_gripper_on_its_way():
+    start, home = np.array([-0.1, 0.0, 0.05, 0.0]), np.array([0.2, 0.0, 0.28, 0.0])
+    obstacle = np.array([[0.05, 0.0, 0.1, 0.4]])  # the other gripper, at z(t0), in the way
+    path = reset_waypoints(start, home, BOX, obstacles=obstacle)
+    assert path[1:-1, 2].min() >= 0.4 and np.allclose(path[-1], home)
+    assert reset_waypoints(start, home, BOX, obstacles=np.array([[0.05, 0.3, 0.1, 0.4]]))[1:-1, 2].max() == pytest.approx(0.28)

@@ -41,7 +41,7 @@ from leobt.backends.mujoco.mjcf import (
     scene_xml,
 )
 from leobt.backends.mujoco.options import MuJoCoOptions, options_from_mapping
-from leobt.backends.mujoco.ur3 import UR3Arms
+from leobt.backends.mujoco.ur3 import COUPLING_M, UR3Arms
 from leobt.backends.registry import BackendError
 from leobt.backends.sim import guards
 from leobt.backends.sim.jaws import enclosed_segments
@@ -110,6 +110,9 @@ class MuJoCoBackend:
         self.motion_limits = MotionLimits()
         self.rod = RodDiscretization(scenario.leo, segments=self.options.segments, inertia_scale=1.0)
         self.gripper = GripperGeometry.for_object(scenario.leo, scenario.box)
+        coupling = COUPLING_M if scenario.arm_model == "ur3" else 0.0
+        self.gripper_size_m = (self.gripper.jaw_space().body_radius(FINGER_THICKNESS_M, PALM_OVERHANG_M),
+                               self.gripper.reach_above_m + self.gripper.palm_height_m + coupling)
         self.mjcf = scene_xml(scenario, self.options, self.rod, self.gripper)
         self.model = mujoco.MjModel.from_xml_string(self.mjcf)
         self.data = mujoco.MjData(self.model)

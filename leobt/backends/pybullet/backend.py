@@ -132,6 +132,7 @@ class PyBulletBackend:
         self.walls, self.wall_bodies = build_walls(c, scenario, self.options.friction)
         self.guard_limits = guards.GuardLimits()
         self.geometry = GripperGeometry.for_width(scenario.leo.width_m, scenario.box.height_m)
+        self.gripper_size_m = (self.geometry.jaws.body_radius(FINGER_THICKNESS_M, PALM_OVERHANG_M), self.geometry.tool_length_m)
         self._arms = {
             spec.arm: _ArmState(Gripper(c, self.geometry, spec.home, COLORS[spec.arm], self.options.grasp_friction_torque_nm),
                                 spec.home.as_array())

@@ -44,6 +44,11 @@ class JawSpace:
             self.reach_below_m,
         ])
 
+    def body_radius(self, finger_thickness_m: float, palm_overhang_m: float) -> float:
+        """How far the gripper's palm reaches horizontally from the tool point (its corner)."""
+        row = self.top_view(Pose4(0.0, 0.0, 0.0, 0.0), finger_thickness_m, palm_overhang_m)
+        return float(math.hypot(row[4], row[5]))
+
     def contains(self, tool: Pose4, points: np.ndarray) -> np.ndarray:
         """(N,) True for the points between the jaws."""
         local = self.to_tool(tool, points)

@@ -73,6 +73,8 @@ class URRTDEBackend:
         self.dry_run = dry_run
         self.control_period_s = 1.0 / self.cell.motion.frequency_hz
         self.motion_limits = self.cell.safety.motion_limits()
+        grippers = [arm.gripper for arm in self.cell.arms.values()]
+        self.gripper_size_m = (max(g.radius_m for g in grippers), max(g.height_m for g in grippers))
         self._fault: Fault | None = None
         self._closed = False
         self._clock_s = 0.0

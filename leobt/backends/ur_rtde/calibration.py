@@ -58,6 +58,10 @@ class GripperConfig:
     close_level: bool = True
     actuation_time_s: float = 0.5
     timeout_s: float = 5.0
+    radius_m: float = 0.075
+    height_m: float = 0.17
+    """The gripper's body around the TCP (Backend.gripper_size_m): about a Robotiq 2F-85 with
+    its coupling (75 mm across its housing, ~0.16 m from the fingertips to the flange)."""
 
 
 @dataclass(frozen=True)
@@ -235,7 +239,7 @@ def _is_matrix(value: Any) -> bool:
 
 _GRIPPER_KEYS = {
     "type", "host", "port", "open_position", "close_position", "speed", "force", "holding",
-    "output", "close_level", "actuation_time_s", "timeout_s",
+    "output", "close_level", "actuation_time_s", "timeout_s", "radius_mm", "height_mm",
 }
 
 
@@ -257,6 +261,8 @@ def _gripper(reader: _Reader, arm_host: str) -> GripperConfig:
         close_level=close_level,
         actuation_time_s=reader.positive("actuation_time_s", 0.5),
         timeout_s=reader.positive("timeout_s", 5.0),
+        radius_m=reader.positive("radius_mm", 75.0) / 1e3,
+        height_m=reader.positive("height_mm", 170.0) / 1e3,
     )
 
 

@@ -20,6 +20,7 @@ def test_the_example_file_reads_in_si_units():
     np.testing.assert_allclose(right.T_box_base[:3, 0], [-1.0, 0.0, 0.0], atol=1e-12)
     assert left.home.z == pytest.approx(0.28)
     assert left.gripper.kind == "robotiq" and left.gripper.host == "192.168.1.101" and left.gripper.port == 63352
+    assert (left.gripper.radius_m, left.gripper.height_m) == pytest.approx((0.075, 0.17))  # a 2F-85 unless told
     assert cell.motion.frequency_hz == 125.0
     assert cell.safety.max_speed_m_s == pytest.approx(0.25)
     # the camera looks straight down: its optical axis is −k_B
@@ -73,3 +74,16 @@ def test_dry_run_cell_places_the_arms_as_the_scenario_does(scenario):
         assert cell.arms[spec.arm].home == spec.home
         x, y, z = spec.home.position
         cell.safety.workspace.check(np.array([x, y, z, 0.0]))
+
+
+def test_the_gripper_size_is_read_in_mm_and_must_be_positive(write_calibration):
+    path = write_calibration()
+    data = yaml.safe_load(path.read_text())
+    data["arms"]["left"]["gripper"].update({"radius_mm": 60, "height_mm": 140})
+    path.write_text(yaml.safe_dump(data))
+    gripper = load_calibration(path).arms[Arm.LEFT].gripper
+    assert (gripper.radius_m, gripper.height_m) == pytest.approx((0.06, 0.14))
+    data["arms"]["left"]["gripper"]["radius_mm"] = 0
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(CalibrationError, match="'radius_mm' must be positive"):
+        load_calibration(path)
