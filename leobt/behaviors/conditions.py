@@ -33,7 +33,8 @@ class NothingOutsideBox(Leaf):
 
 
 class EConverged(Leaf):
-    """SUCCESS when the latest shape difference e is within ``tolerance``·e* of e* = d_O/2."""
+    """SUCCESS when the latest shape difference e is within ``tolerance``·e* of e* (d_O/2 for a
+    round section; geometry.shape_difference.ideal_shape_difference)."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {"/history": Access.READ}
 
@@ -50,7 +51,7 @@ class EConverged(Leaf):
             return self.fail("no shape difference measured yet")
         assert self.context is not None
         e = float(history[-1].e)
-        e_star = ideal_shape_difference(self.context.scenario.leo.width_m)
+        e_star = ideal_shape_difference(self.context.scenario.leo.section)
         verdict = f"e = {e * 1e3:.1f} mm, e* = {e_star * 1e3:.1f} mm (tolerance {self.tolerance:.0%})"
         if abs(e - e_star) <= self.tolerance * e_star:
             return self.succeed(f"converged: {verdict}")

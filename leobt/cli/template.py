@@ -9,6 +9,7 @@ from leobt.arms import Arm
 from leobt.catalog import parse_box, parse_object
 from leobt.errors import LeobtError
 from leobt.geometry.reference_points import ReferenceParameters, placing_index, reference_points
+from leobt.geometry.shape_difference import ideal_shape_difference
 from leobt.geometry.template import Template, spiral_template
 
 HELP = "print the Spiral template of an object in a box: capacity, semicircles, planned cycles"
@@ -58,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
         "spacing_mm": round(template.spacing_m * 1e3, 3),
         "semicircles": template.semicircles,
         "cycles": len(plan),
-        "e_star_mm": round(leo.width_m / 2 * 1e3, 2),
+        "e_star_mm": round(ideal_shape_difference(leo.section) * 1e3, 2),
         "placements": [
             {"cycle": i + 1, "arm": arm.value, "k": k, "f": f, "arc_mm": round(template.arclength[k] * 1e3, 1)}
             for i, (arm, k, f) in enumerate(plan)

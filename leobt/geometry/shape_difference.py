@@ -3,15 +3,19 @@
 - e_in: mean nearest distance from the points P inside the box to the first s template points;
 - e_out: mean distance between the other M−s template points and their correspondences p̂_i;
 - e = w·e_in + (1−w)·e_out with w = s/M, and its ideal value e* = d_O/2 (P lies on the
-  object's surface, the template on its centre line).
+  object's surface, the template on its centre line; 1.148·d_O/2 for a square section, whose
+  top face lies farther from its centre line: ``ideal_shape_difference``).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import cKDTree
+
+from leobt.catalog import CrossSection, Shape
 
 
 @dataclass(frozen=True)
@@ -59,9 +63,22 @@ def shape_difference(
     return ShapeDifference(e_in=e_in, e_out=e_out, e=w * e_in + (1 - w) * e_out, s=s, m=m)
 
 
-def ideal_shape_difference(width_m: float) -> float:
-    """e* = d_O/2."""
-    return width_m / 2
+SQUARE_TOP_MEAN = (math.sqrt(2.0) + math.asinh(1.0)) / 2
+"""The mean of √(1 + t²) over t in [0, 1]: a square's top face, seen from above, lies on average
+this many half-sides from its centre line."""
+
+
+def ideal_shape_difference(section: CrossSection) -> float:
+    """e*: the e of the object lying exactly on the template, its top surface seen from above.
+
+    The paper gives e* = d_O/2: every point of a round section's upper half is d_O/2 from its
+    centre line (rods, tubes, the pillow). A square section's top face is not: its points lie
+    between a/2 and a/√2 from the centre line, on average 1.148·a/2 (PUF, a = 30 mm: 17.2 mm,
+    and PUF laid on the template in a synthetic frame reads 16.9-17.1 mm), so d_O/2 would
+    call a perfectly packed PUF rod 13 % off.
+    """
+    half = section.width_m / 2
+    return half * SQUARE_TOP_MEAN if section.shape is Shape.SQUARE else half
 
 
 @dataclass(frozen=True)

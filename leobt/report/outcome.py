@@ -19,7 +19,7 @@ from py_trees.common import Status
 from scipy.spatial import cKDTree
 
 from leobt.backends.base import Backend, Capability
-from leobt.geometry.shape_difference import similarity
+from leobt.geometry.shape_difference import ideal_shape_difference, similarity
 from leobt.report.plots import plot_final, plot_shape_difference
 
 if TYPE_CHECKING:
@@ -140,7 +140,7 @@ def collect_outcome(record: RunRecord, backend: Backend, root: py_trees.behaviou
         "tree": str(options.tree),
         "seed": scenario.seed,
         "cycles": record.cycle,
-        "e_star_mm": round(scenario.leo.width_m / 2 * 1e3, 3),
+        "e_star_mm": round(ideal_shape_difference(scenario.leo.section) * 1e3, 3),
         "e_final_mm": history[-1]["e_mm"] if history else None,
         "history": history,
         "length_mm": _mm(record.first_length_m),

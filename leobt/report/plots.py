@@ -17,7 +17,7 @@ def plot_shape_difference(history: Sequence[dict], e_star_mm: float, path: str |
     cycles = [h["cycle"] for h in history]
     for key, colour, label in (("e_in_mm", "tab:blue", "e_in"), ("e_out_mm", "tab:green", "e_out"), ("e_mm", "tab:red", "e")):
         ax.plot(cycles, [h[key] for h in history], "o-", color=colour, label=label)
-    ax.axhline(e_star_mm, color="tab:red", ls="--", label=f"e* = d_O/2 = {e_star_mm:.1f} mm")
+    ax.axhline(e_star_mm, color="tab:red", ls="--", label=f"e* = {e_star_mm:.1f} mm")
     ax.set_xlabel("observation (start of each cycle, last: after packing)")
     ax.set_ylabel("shape difference (mm)")
     ax.set_xticks(cycles)

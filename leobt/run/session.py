@@ -21,6 +21,7 @@ from py_trees.common import Status
 
 from leobt.backends.registry import backend_capabilities, create_backend
 from leobt.behaviors.context import RunContext
+from leobt.geometry.shape_difference import ideal_shape_difference
 from leobt.geometry.template import spiral_template
 from leobt.report.outcome import RunRecord, collect_outcome, write_outputs
 from leobt.run.progress import ProgressLine, ProgressState
@@ -78,7 +79,7 @@ def run_packing(options: RunOptions) -> RunResult:
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
     progress = ProgressLine(enabled=options.progress)
-    e_star_mm = scenario.leo.width_m / 2 * 1e3
+    e_star_mm = ideal_shape_difference(scenario.leo.section) * 1e3
     wall_start = time.perf_counter()
     backend = create_backend(options.backend, scenario, gui=options.gui, **options.backend_options)
     record = RunRecord(options=options, spec=spec)

@@ -311,7 +311,7 @@ register(NodeType(
     (), _leaf(PlanPress), keys=tuple(PlanPress.KEYS),
 ))
 register(NodeType(
-    "e_converged", "condition", "SUCCESS when the last shape difference e is within tolerance of e* = d_O/2.",
+    "e_converged", "condition", "SUCCESS when the last shape difference e is within tolerance of e* (d_O/2; 1.148·d_O/2 for a square section).",
     (Param("tolerance", "number", "allowed |e − e*| as a fraction of e*", 0.25, minimum=0.0, exclusive_minimum=True, maximum=10.0),),
     _leaf(EConverged), keys=tuple(EConverged.KEYS),
 ))

@@ -39,7 +39,7 @@ def test_surface_cloud_around_the_packed_centre_line_gives_half_width():
     cloud = surface_cloud(template.points, radius)
     # the whole object packed: e = e_in = distance from the surface to the centre line = d_O/2
     result = shape_difference(cloud, template.points, template.count, template.points)
-    assert result.e == pytest.approx(ideal_shape_difference(PEF.width_m), rel=0.01)
+    assert result.e == pytest.approx(ideal_shape_difference(PEF.section), rel=0.01)
 
 
 def test_outside_part_offset_by_a_known_distance():
@@ -70,3 +70,19 @@ def test_similarity_of_a_surface_cloud_is_half_width_with_small_variance():
     assert result.mean == pytest.approx(PEF.width_m / 2, rel=0.02)
     assert result.variance < (0.001) ** 2
     assert result.within_3_sigma > 0.97
+
+
+def test_a_square_rod_laid_on_the_template_reads_its_top_face_not_half_its_side():
+    puf = parse_object("PUF-558")
+    template = spiral_template(BOX, puf, points=600)
+    half = puf.width_m / 2
+    tangent = np.gradient(template.points[:, :2], axis=0)
+    tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
+    across = np.column_stack([-tangent[:, 1], tangent[:, 0]])
+    # the top face seen from above: evenly across its width, a/2 above the centre line
+    offsets = np.linspace(-half, half, 41)
+    cloud = np.concatenate([np.column_stack([template.points[:, :2] + u * across, template.points[:, 2] + half]) for u in offsets])
+    result = shape_difference(cloud, template.points, template.count, template.points)
+    assert result.e == pytest.approx(ideal_shape_difference(puf.section), rel=0.01)
+    assert ideal_shape_difference(puf.section) == pytest.approx(1.148 * half, rel=1e-3)
+    assert result.e > 1.1 * half  # d_O/2, the paper's e*, would call it 15 % off

@@ -22,11 +22,9 @@ from leobt.scenario import Scenario
 
 TREE = Path(__file__).resolve().parents[2] / "trees" / "pack.yaml"
 OBJECT, BOX = "SCF-250", "314x232x80"
-# Not PUF-250: its square section puts e 13 % over e* even laid exactly on the template
-# (the top face's corners are farther from the centre line than d_O/2), and its end, placed
-# 20 mm in from the wall (p^L's inset for the fingers), leaves it at 18.4-19.7 mm against the
-# 18.75 mm tolerance, one side or the other of it by engine and camera.
-E_TOLERANCE = 0.25  # pack.yaml's e_converged tolerance: |e − e*| ≤ 25 % of e*
+# A round section, so e* is the paper's d_O/2 (checked below as such); PUF-250, square, ends
+# 20 mm off the template at its end (p^L's inset for the fingers) and reads e 18.4-19.7 mm
+# against its e* of 17.2 mm, SCF-250 within 6 % of its e*.
 MAX_SIM_TIME_S = 60.0  # the run needs ~30 s of simulated time; a stuck run ends here
 
 ENGINES = ["mujoco", "pybullet"]
