@@ -25,6 +25,7 @@ OBJECT, BOX = "SCF-250", "314x232x80"
 # A round section, so e* is the paper's d_O/2 (checked below as such); PUF-250, square, ends
 # 20 mm off the template at its end (p^L's inset for the fingers) and reads e 18.4-19.7 mm
 # against its e* of 17.2 mm, SCF-250 within 6 % of its e*.
+E_TOLERANCE = 0.25  # pack.yaml's e_converged tolerance: |e − e*| ≤ 25 % of e*
 MAX_SIM_TIME_S = 60.0  # the run needs ~30 s of simulated time; a stuck run ends here
 
 ENGINES = ["mujoco", "pybullet"]
