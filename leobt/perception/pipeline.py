@@ -127,6 +127,8 @@ def perceive(frame: DepthFrame, box: Box, config: PerceptionConfig = PerceptionC
     if _distance_to_box(np.array([last]), box)[0] < _distance_to_box(np.array([first]), box)[0]:
         skeleton = skeleton.reversed()
     width = skeleton.width_m
+    if not width > 0:  # a sliver along an occlusion's edge: no sections across it
+        return Perception(False, "the object's part outside the box is too thin to measure its width", polar_unfit=unfit, **split)
     centre_line = skeleton.points.copy()
     centre_line[:, 2] -= width / 2
     length = float(cumulative_length(centre_line)[-1]) + inside_area / width

@@ -60,7 +60,7 @@ class RodChain:
                  angular_damping: float, friction: float, fixed_base: bool = False, color=(0.95, 0.75, 0.2, 1)) -> None:
         self.client = client
         self.rod = rod
-        n, length, radius = rod.segments, rod.segment_length_m, rod.radius_m
+        n, length = rod.segments, rod.segment_length_m
         self.fixed_base = fixed_base
         collision, visual = self._segment_shapes(color, end=False)
         end_collision, end_visual = self._segment_shapes(color, end=True)
