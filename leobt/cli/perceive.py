@@ -17,6 +17,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--method", choices=("auto", "polar", "graph"), default="auto", help="skeleton method")
     parser.add_argument("--json", action="store_true", help="print one JSON object, with skeleton_mm")
     parser.add_argument("--plot", metavar="FILE.png", help="draw the cloud, boundaries and skeleton from above")
+    parser.add_argument("--ply", metavar="FILE.ply", help="write P, the outside points and P^O as a coloured point cloud")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -28,6 +29,10 @@ def run(args: argparse.Namespace) -> int:
         from leobt.perception.plot import plot_top_view
 
         plot_top_view(result, box, args.plot)
+    if args.ply:
+        from leobt.perception.export import write_ply
+
+        write_ply(result, args.ply)
     report = {
         "ok": result.ok,
         "reason": result.reason,

@@ -5,6 +5,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from leobt.catalog import parse_box
 from leobt.cli.main import main
 from leobt.geometry.correspondence import cumulative_length, split_index
 from leobt.geometry.template import spiral_template
@@ -79,6 +80,20 @@ def test_cli_reads_a_written_frame(arc_scene, tmp_path, capsys):
     assert abs(report["length_mm"] / (leo.length_m * 1e3) - 1) < 0.03
     assert len(report["skeleton_mm"]) == report["skeleton_points"] > 10
     assert (tmp_path / "p.png").stat().st_size > 1000
+
+
+def test_cli_writes_the_clouds_as_ply_for_a_viewer(arc_scene, tmp_path, capsys):
+    import open3d as o3d
+
+    leo, line, frame = arc_scene
+    frame.save_npz(tmp_path / "frame.npz")
+    assert main(["perceive", str(tmp_path / "frame.npz"), "--box", "270x207x80", "--ply", str(tmp_path / "c.ply")]) == 0
+    cloud = o3d.io.read_point_cloud(str(tmp_path / "c.ply"))
+    points, colours = np.asarray(cloud.points), np.asarray(cloud.colors)
+    result = perceive(frame, parse_box("270x207x80"))
+    assert len(points) == len(result.inside_points) + len(result.outside_points) + len(result.skeleton)
+    red = np.all(np.isclose(colours, [0.84, 0.15, 0.16], atol=0.01), axis=1)
+    assert np.allclose(points[red], result.skeleton, atol=1e-6)  # P^O in red, in metres, box frame
 
 
 def test_cli_failure_exit_codes(arc_scene, tmp_path, capsys):
