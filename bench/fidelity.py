@@ -39,7 +39,7 @@ from leobt.backends.sim.elastica import elastica_droop_m, small_droop_m
 from leobt.catalog import LEO, parse_box, parse_object
 from leobt.geometry.pose import gripper_yaw
 from leobt.motion import through_waypoints
-from leobt.scenario import Scenario
+from leobt.scenario import CameraSpec, Scenario
 
 CANTILEVER_M = 0.6
 FOLD_OBJECT = "PEF-600"
@@ -290,7 +290,8 @@ def main() -> None:
                 print(f"   fold {FOLD_OBJECT} into {FOLD_BOX}, {arms} arms: {report.simulated_s:.1f} s simulated "
                       f"in {report.wall_s:.1f} s, RTF {report.real_time_factor:.2f}, {report.inside_share:.0%} of "
                       f"the centre line in the box{'; ' + report.problem if report.problem else ''}")
-        print(f"-- camera: {camera_ms(engine):.1f} ms per 640 x 480 frame")
+        camera = CameraSpec()
+        print(f"-- camera: {camera_ms(engine):.1f} ms per {camera.width} x {camera.height} frame")
 
 
 if __name__ == "__main__":
