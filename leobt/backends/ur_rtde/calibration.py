@@ -60,8 +60,9 @@ class GripperConfig:
     timeout_s: float = 5.0
     radius_m: float = 0.075
     height_m: float = 0.17
-    """The gripper's body around the TCP (Backend.gripper_size_m): about a Robotiq 2F-85 with
-    its coupling (75 mm across its housing, ~0.16 m from the fingertips to the flange)."""
+    """The gripper's body around the TCP (Backend.gripper_size_m) as a vertical cylinder:
+    about a Robotiq 2F-85 with its coupling (its open fingers span ~150 mm, so a 75 mm radius;
+    ~0.16 m from the fingertips to the flange)."""
 
 
 @dataclass(frozen=True)
