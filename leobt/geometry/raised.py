@@ -32,7 +32,8 @@ def most_raised(inside_points: np.ndarray, template_points: np.ndarray, width_m:
     template = np.asarray(template_points, dtype=float)
     if len(points) == 0:
         return None
-    nearest = cKDTree(template[:, :2]).query(points[:, :2])[1]
+    tree = cKDTree(template[:, :2])
+    nearest = tree.query(points[:, :2])[1]
     excess = points[:, 2] - (template[nearest, 2] + width_m / 2)
     _, cell, counts = np.unique(np.floor(points[:, :2] / cell_m).astype(np.int64), axis=0, return_inverse=True, return_counts=True)
     cell = cell.reshape(-1)
@@ -42,5 +43,5 @@ def most_raised(inside_points: np.ndarray, template_points: np.ndarray, width_m:
     best = int(np.argmax(np.where(counts >= 5, mean_excess, -np.inf)))  # a few stray points are no place
     members = cell == best
     xy = points[members, :2].mean(axis=0)
-    index = int(cKDTree(template[:, :2]).query(xy)[1])
+    index = int(tree.query(xy)[1])
     return RaisedPlace(xy=xy, template_index=index, excess_m=float(mean_excess[best]))

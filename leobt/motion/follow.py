@@ -249,36 +249,36 @@ def _obstacle_height(xy: np.ndarray, obstacles: np.ndarray) -> np.ndarray:
     return np.where(horizontal <= obstacles[None, :, 2], obstacles[None, :, 3], -np.inf).max(axis=1)
 
 
-def _lift_over_obstacles(path: np.ndarray, obstacles: np.ndarray) -> np.ndarray:
-    """Raise both ends of every piece passing within an obstacle's radius to its height, all
-    but the last waypoint (the Hover's target: a target within an obstacle cannot be helped)."""
-    if len(obstacles) == 0:
-        return path
-    out = path.copy()
-    fractions = np.linspace(0.0, 1.0, 9)
-    for k in range(len(out) - 1):
-        xy = out[k, :2] + fractions[:, None] * (out[k + 1, :2] - out[k, :2])
-        height = float(_obstacle_height(xy, obstacles).max())
-        ends = slice(k, k + 2) if k + 1 < len(out) - 1 else slice(k, k + 1)
-        out[ends, 2] = np.maximum(out[ends, 2], height)
-    return out
-
-
 def _near_wall(xy: np.ndarray, box: Box, band: float, wall_thickness: float) -> np.ndarray:
     """Whether each (n, 2) position is within ``band`` of a wall's footprint."""
     flat = np.column_stack([xy, np.full(len(xy), box.height_m / 2)])
     return distance_to_walls(flat, box, wall_thickness) <= band
 
 
-def _lift_over_walls(path: np.ndarray, box: Box, rim: float, band: float, wall_thickness: float) -> np.ndarray:
-    """Raise both ends of every piece that passes near a wall to the rim height."""
+def _lift_pieces(path: np.ndarray, least_height, keep_target: bool) -> np.ndarray:
+    """Raise both ends of every piece to the ``least_height`` (a function of (n, 2) positions
+    giving one height, −inf where nothing is near) of the positions it passes; with
+    ``keep_target`` the last waypoint, the Hover's target, is left where it is."""
     out = path.copy()
     fractions = np.linspace(0.0, 1.0, 9)
     for k in range(len(out) - 1):
         xy = out[k, :2] + fractions[:, None] * (out[k + 1, :2] - out[k, :2])
-        if _near_wall(xy, box, band, wall_thickness).any():
-            out[k : k + 2, 2] = np.maximum(out[k : k + 2, 2], rim)
+        ends = slice(k, k + 1) if keep_target and k + 2 == len(out) else slice(k, k + 2)
+        out[ends, 2] = np.maximum(out[ends, 2], least_height(xy))
     return out
+
+
+def _lift_over_obstacles(path: np.ndarray, obstacles: np.ndarray) -> np.ndarray:
+    """Raise the pieces passing within an obstacle's radius to its height, all but the target
+    (a target within an obstacle cannot be helped)."""
+    if len(obstacles) == 0:
+        return path
+    return _lift_pieces(path, lambda xy: float(_obstacle_height(xy, obstacles).max()), keep_target=True)
+
+
+def _lift_over_walls(path: np.ndarray, box: Box, rim: float, band: float, wall_thickness: float) -> np.ndarray:
+    """Raise both ends of every piece that passes near a wall to the rim height."""
+    return _lift_pieces(path, lambda xy: rim if _near_wall(xy, box, band, wall_thickness).any() else -np.inf, keep_target=False)
 
 
 def _distinct(path: np.ndarray) -> np.ndarray:

@@ -17,9 +17,10 @@ def write_ply(perception: Perception, path: str | Path) -> int:
     """Write P, the outside points and P^O (box frame, metres) to ``path``; returns the point count."""
     import open3d as o3d  # loaded only here: a few hundred ms that perceiving never needs
 
-    parts = {"inside": perception.inside_points, "outside": perception.outside_points, "skeleton": perception.skeleton}
-    points = np.concatenate([np.asarray(p, dtype=float).reshape(-1, 3) for p in parts.values()])
-    colours = np.concatenate([np.tile(COLOURS[name], (len(np.asarray(p).reshape(-1, 3)), 1)) for name, p in parts.items()])
+    parts = {name: np.asarray(points, dtype=float).reshape(-1, 3) for name, points in
+             (("inside", perception.inside_points), ("outside", perception.outside_points), ("skeleton", perception.skeleton))}
+    points = np.concatenate(list(parts.values()))
+    colours = np.concatenate([np.tile(COLOURS[name], (len(part), 1)) for name, part in parts.items()])
     cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points))
     cloud.colors = o3d.utility.Vector3dVector(colours)
     if not o3d.io.write_point_cloud(str(path), cloud):
