@@ -86,6 +86,7 @@ class _ArmState:
     gap_target_m: float | None = None
     closing: bool = False
     closed: bool = False
+    closing_from_m: float = 0.0  # the gap the fingers closed from: only what lay between them is held
     held: list[int] = field(default_factory=list)
 
 
@@ -178,9 +179,15 @@ class MuJoCoBackend:
         if self._fault is not None:
             state.status = CommandStatus(CommandState.FAILED, str(self._fault))
             return
+        if close and state.closed:
+            # Fingers already shut stay as they are, holding what they held: a closed press
+            # sent to close again must not take hold of the rod it pushes on.
+            state.status = CommandStatus(CommandState.SUCCEEDED)
+            return
         state.status = CommandStatus(CommandState.RUNNING)
         state.closing = close
         if close:
+            state.closing_from_m = state.gap_m
             target = self.gripper.held_gap_m if self._enclosed(arm).size else self.gripper.closed_gap_m
             if state.gap_m <= target + 1e-12:
                 state.gap_target_m = None
@@ -364,7 +371,7 @@ class MuJoCoBackend:
         state = self._arms[arm]
         state.closed = True
         mujoco.mj_kinematics(self.model, self.data)
-        enclosed = self._enclosed(arm, self.gripper.opening_m)
+        enclosed = self._enclosed(arm, state.closing_from_m)
         # Closing on nothing succeeds (the assistant presses with a closed gripper); holding()
         # says whether the jaws caught the object, and a grasp (Close with hold) checks it.
         state.held = []

@@ -193,6 +193,11 @@ class PyBulletBackend:
         if self._refuse_if_faulted(state):
             return
         gripper = state.gripper
+        if close and gripper.closed:
+            # Fingers already shut stay as they are, holding what they held: a closed press
+            # sent to close again must not take hold of the rod it pushes on.
+            state.status = CommandStatus(CommandState.SUCCEEDED)
+            return
         state.gripper_action, state.gripper_start_s = ("close" if close else "open"), self._time
         state.status = CommandStatus(CommandState.RUNNING)
         if close:

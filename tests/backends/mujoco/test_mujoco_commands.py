@@ -97,6 +97,23 @@ def test_a_pressing_gripper_holds_the_rod_while_the_other_releases_it(backend):
     assert rod_point(backend, 0.1)[2] == pytest.approx(pressed[2], abs=0.003)  # the released end lies on the table
 
 
+def test_closing_a_pressing_gripper_again_does_not_take_hold_of_the_rod(backend):
+    """The assistant's next movement starts with Close while it still presses: pushing on the
+    flank of a rod held in place (here by the other gripper), its shut fingers have the centre
+    line in the open jaws' space, but they close on nothing and lift off without it."""
+    grasp(backend, Arm.RIGHT, 0.45)
+    assert grip(backend, Arm.LEFT, True).state is CommandState.SUCCEEDED
+    point = rod_point(backend, 0.65)
+    beside = [point[0], point[1] + 0.024, point[2] + 0.008, 0.0]  # the closing axis is y
+    assert move(backend, Arm.LEFT, [beside[0], beside[1], 0.12, 0.0]).state is CommandState.SUCCEEDED
+    assert move(backend, Arm.LEFT, beside).state is CommandState.SUCCEEDED
+    assert backend._enclosed(Arm.LEFT, backend.gripper.opening_m).size  # what open jaws would hold
+    assert grip(backend, Arm.LEFT, True).state is CommandState.SUCCEEDED
+    assert backend.gripper_closed(Arm.LEFT) and not backend.holding(Arm.LEFT)
+    assert move(backend, Arm.LEFT, [beside[0], beside[1], 0.15, 0.0]).state is CommandState.SUCCEEDED
+    assert rod_point(backend, 0.65)[2] == pytest.approx(point[2], abs=0.003)
+
+
 def test_the_bent_rod_springs_back_when_released(backend):
     """One gripper clamps the rod, the other bends it 20° about the clamp and lets go: the elastic
     rod straightens out again (friction on the table is far below its bending stiffness)."""

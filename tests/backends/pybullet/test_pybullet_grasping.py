@@ -84,6 +84,31 @@ def test_a_pressed_rod_stays_where_it_is_pressed(make_backend):
     assert distance_to_polyline(under, pressed)[0] < backend.scenario.leo.width_m / 4
 
 
+def _at(backend, fraction: float) -> np.ndarray:
+    """The true centre-line point at a fraction of the rod's length from its first end."""
+    line = backend.true_centreline()
+    along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(line, axis=0), axis=1))])
+    return np.array([np.interp(fraction * along[-1], along, line[:, axis]) for axis in range(3)])
+
+
+def test_closing_a_pressing_gripper_again_does_not_take_hold_of_the_rod(make_backend):
+    """The assistant's next movement starts with Close while it still presses: pushing on the
+    flank of a rod held in place (here by the other gripper), its shut fingers have the centre
+    line in the open jaws' space, but they stay shut and lift off without it."""
+    backend = make_backend("PEF-360")
+    assert grasp_at(backend, Arm.RIGHT, _at(backend, 0.45)).state is OK
+    assert gripper(backend, Arm.LEFT, close=True).state is OK
+    point = _at(backend, 0.65)
+    beside = [point[0], point[1] + 0.024, point[2] + 0.008, 0.0]  # the closing axis is y
+    assert move(backend, Arm.LEFT, [beside[0], beside[1], 0.12, 0.0]).state is OK
+    assert move(backend, Arm.LEFT, beside).state is OK
+    assert backend._enclosed(backend._arms[Arm.LEFT].gripper).size  # what open jaws would hold
+    assert gripper(backend, Arm.LEFT, close=True).state is OK
+    assert backend.gripper_closed(Arm.LEFT) and not backend.holding(Arm.LEFT)
+    assert move(backend, Arm.LEFT, [beside[0], beside[1], 0.15, 0.0]).state is OK
+    assert _at(backend, 0.65)[2] < point[2] + 0.003
+
+
 def test_a_rod_bent_by_hand_springs_back_when_released(make_backend):
     backend = make_backend("PUF-360")
     line = backend.true_centreline()
