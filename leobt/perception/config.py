@@ -73,6 +73,7 @@ class PerceptionConfig:
     graph_step_m: float = 0.012  # arc length between skeleton points of the graph method
     graph_refinements: int = 1  # re-slicings across the centre line found so far
     min_sections: int = 4  # fewer skeleton sections than this is no skeleton
+    stub_max_m: float = 0.08  # an outside part reaching no farther from its root is a straight stub
     sampling_correction: bool = True  # push the skeleton's ends out by half a pixel footprint (see docs)
 
     def __post_init__(self) -> None:

@@ -4,8 +4,9 @@
 2. ``filtering``: voxel downsampling, the weighted filter, the object among connected pieces;
 3. the split: P are the points whose xy lies inside the box's inner walls, the rest outside;
 4. the ordered skeleton P^O of the outside part, by the polar-ray method when it fits the
-   cloud (or when forced) and by the geodesic graph otherwise; ordered from where the object
-   leaves the box (or, with nothing packed, from the end nearer to the box) to its free end.
+   cloud (or when forced) and by the geodesic graph otherwise, a short end sticking out as a
+   straight stub (``stub``); ordered from where the object leaves the box (or, with nothing
+   packed, from the end nearer to the box) to its free end.
 
 Failure is data: the result says ``ok = False`` and why, never raises on a bad frame.
 """
@@ -27,6 +28,7 @@ from leobt.perception.frame import DepthFrame
 from leobt.perception.graph import centre_line_sections
 from leobt.perception.polar import crossing_unfit, polar_fit, ray_sections
 from leobt.perception.skeleton import Skeleton, from_sections
+from leobt.perception.stub import outside_distance, stub_sections
 
 _NONE = np.empty((0, 3))
 
@@ -64,17 +66,17 @@ class Perception:
         return len(self.outside_points) == 0
 
 
-def _distance_to_box(points_xy: np.ndarray, box: Box) -> np.ndarray:
-    """Horizontal distance from points to the box footprint (0 inside it)."""
-    gap = np.maximum(np.abs(points_xy) - [box.length_m / 2, box.width_m / 2], 0.0)
-    return np.linalg.norm(gap, axis=1)
-
-
 def _skeleton(
-    down: np.ndarray, raw: np.ndarray, raw_voxel: np.ndarray, footprint: np.ndarray, camera_xy: np.ndarray, config: PerceptionConfig
+    down: np.ndarray, raw: np.ndarray, raw_voxel: np.ndarray, footprint: np.ndarray, camera_xy: np.ndarray,
+    box: Box, config: PerceptionConfig,
 ) -> tuple[Skeleton | None, str]:
     """(Skeleton or None, why polar does not fit) for the outside part."""
     unfit = ""
+    if config.method == "auto" and (stub := stub_sections(down, box, config)) is not None:
+        raw_section = np.where(raw_voxel >= 0, stub[raw_voxel], -1)
+        skeleton = from_sections(down, stub, raw, raw_section, footprint, False, "stub", camera_xy, config.sampling_correction, config.skeleton_smoothing)
+        if skeleton is not None:
+            return skeleton, "a short stub"
     if config.method in ("auto", "polar"):
         down_section, raw_section, empty_rays = ray_sections(down, raw, config.polar_step_deg)
         unfit = polar_fit(down, down_section, empty_rays, config) or crossing_unfit(down, down_section, config)
@@ -120,11 +122,12 @@ def perceive(frame: DepthFrame, box: Box, config: PerceptionConfig = PerceptionC
 
     out = ~down_inside
     remap = np.where(out, np.cumsum(out) - 1, -1)  # raw points outside whose voxel is inside: −1
-    skeleton, unfit = _skeleton(down[out], points[~inside], remap[voxel[~inside]], footprint[~inside], frame.camera_position[:2], config)
-    if skeleton is None or len(skeleton.points) < config.min_sections + 2:
+    skeleton, unfit = _skeleton(down[out], points[~inside], remap[voxel[~inside]], footprint[~inside], frame.camera_position[:2], box, config)
+    minimum = 3 if skeleton is not None and skeleton.method == "stub" else config.min_sections + 2  # a stub is straight
+    if skeleton is None or len(skeleton.points) < minimum:
         return Perception(False, "too few object points outside the box to form a skeleton", polar_unfit=unfit, **split)
     first, last = skeleton.points[0, :2], skeleton.points[-1, :2]
-    if _distance_to_box(np.array([last]), box)[0] < _distance_to_box(np.array([first]), box)[0]:
+    if outside_distance(np.array([last]), box)[0] < outside_distance(np.array([first]), box)[0]:
         skeleton = skeleton.reversed()
     width = skeleton.width_m
     if not width > 0:  # a sliver along an occlusion's edge: no sections across it

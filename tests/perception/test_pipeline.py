@@ -118,3 +118,25 @@ def test_wide_pillow_centre_line_lies_on_its_axis(box):
         assert result.ok, result.reason
         assert np.mean(_distance_to_line(result.skeleton[:, :2], resample(line, 0.001)[:, :2])) < 0.003
         assert abs(result.length_m / leo.length_m - 1) < 0.015
+
+
+def test_a_short_end_left_outside_is_a_straight_stub(box):
+    """PEF-972 packed but for its last 45 mm, which leaves over the −x wall 17° off the wall's
+    normal, propped up on the rim: a blob about as long as it is wide, along the polar rays.
+    Its skeleton runs from the wall out to the free end along the rod (within 8°)."""
+    leo = parse_object("PEF-972")
+    heading = np.radians(163.0)
+    wall_x = -box.length_m / 2
+    root = np.array([wall_x + 0.01, -0.01])
+    inside = np.column_stack([np.linspace(0.10, root[0], 60), np.full(60, root[1])])
+    out = root + np.outer(np.linspace(0, 0.065, 30), [np.cos(heading), np.sin(heading)])
+    path = np.vstack([inside, out[1:]])
+    rise = np.clip((0.0 - path[:, 0]) / (0.0 - wall_x), 0, None) ** 3  # on the floor, up onto the rim
+    line = np.column_stack([path, leo.width_m / 2 + (box.height_m + 0.02) * np.minimum(rise, 1.3)])
+    result = perceive(frame_of(line, "PEF-972", seed=5), box)
+    assert result.ok, result.reason
+    assert result.method == "stub"
+    chord = result.skeleton[-1, :2] - result.skeleton[0, :2]
+    error = np.degrees(np.arccos(np.dot(chord / np.linalg.norm(chord), [np.cos(heading), np.sin(heading)])))
+    assert error < 8.0
+    assert np.linalg.norm(result.skeleton[-1, :2] - line[-1, :2]) < 0.012
