@@ -14,7 +14,7 @@ root:
       - swap_roles
       - retry:
           name: look-again
-          attempts: 3
+          attempts: 8
           child:
             sequence:
               name: still-look-again

@@ -100,6 +100,12 @@ class Backend(Protocol):
     def pose(self, arm: Arm) -> Pose4:
         """The arm's measured end-effector pose x."""
 
+    def commanded_pose(self, arm: Arm) -> Pose4:
+        """The pose the arm's controller holds it at: the running trajectory's setpoint, or
+        the last one's goal. Motions are planned from here, so a plan continues the setpoints.
+        A stiff position-controlled arm is there; a simulated drive is off it by what a contact
+        pushes (pressing on the object, or an opening finger shoving on it near a wall)."""
+
     def home_pose(self, arm: Arm) -> Pose4:
         """x(t0): the initial pose above the box and object, out of the camera's way."""
 

@@ -1,15 +1,15 @@
 """The end-effector primitives A = {Hover, Approach, Fix, Leave, Reset} (paper, Action Primitives).
 
-Each plans a jerk-limited trajectory from the arm's measured pose (leobt.motion.follow) and
-starts it; the node is RUNNING until the backend reports it complete. The commanded poses u:
+Each plans a jerk-limited trajectory from the commanded x, y, θ at the measured height
+(``planning_start``, leobt.motion.follow) and starts it; the node is RUNNING until the backend reports it complete. The commanded poses u:
 
 - Hover: Δh above a reference, following the object's curve P^O (grasp) or the template P*
   (place, fix) rather than a straight line at constant height: u = [x*, y*, z* + Δh, θ*].
   Carrying the object to p^L, θ turns with the template's heading (the held tangent follows
   the template round the box's ends, up to a half turn), not the jaws' shorter way;
-  It joins the curve at the point nearest to the arm (the paper's rule), except towards p^F:
-  the assistant joins the template beyond p^F (seen from p^L), so it never follows the
-  template over the active arm standing at p^L;
+  It joins the curve at the point nearest to the arm (the paper's rule), but carrying the object
+  to p^L only among p*_s … p^L (past the packed part), and towards p^F beyond p^F (seen from
+  p^L), so the assistant never follows the template over the active arm standing at p^L;
 - Approach: to z* of a reference (the object's centre line), at the current x, y, θ
   (optionally deeper where the object is in the air, so the jaws enclose it);
 - Fix: to the object's surface z* + Δf, pressing it: u = [x, y, z* + Δf, θ];
@@ -28,6 +28,7 @@ from typing import ClassVar
 import numpy as np
 from py_trees.common import Access
 
+from leobt.backends.base import Backend
 from leobt.arms import Arm
 from leobt.catalog import Box
 from leobt.behaviors.base import InputError
@@ -49,7 +50,9 @@ to 0.6·d_O/2 below it (29 mm for the 98 mm pillow)."""
 
 
 class EndEffectorMotion(ArmCommand):
-    """A motion primitive: subclasses plan the trajectory from the arm's measured pose."""
+    """A motion primitive: subclasses plan the trajectory from ``planning_start`` (a simulated
+    drive pushed 20 mm aside by an opening finger left the change's Fix that far off the rod
+    when planned from the measured pose: PEF-972 after cycle 3 on MuJoCo)."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {**ROLE_KEYS, "/refs": Access.READ}
     PRIMITIVE: ClassVar[str] = ""
@@ -73,7 +76,7 @@ class EndEffectorMotion(ArmCommand):
         return np.array([[other.x, other.y, 2 * radius + GRIPPER_CLEARANCE_M, other.z + height + FINGERTIP_CLEARANCE_M]])
 
     def start(self, arm: Arm) -> str:
-        trajectory = self.plan(arm, self.backend.pose(arm))
+        trajectory = self.plan(arm, planning_start(self.backend, arm))
         self.backend.start_motion(arm, trajectory)
         goal = Pose4.from_array(trajectory.sample(trajectory.duration).position)
         return f"{arm.value}: {self.PRIMITIVE} to {goal}, {trajectory.duration:.2f} s"
@@ -114,7 +117,7 @@ class Hover(EndEffectorMotion):
         curve = np.array(model.template.points, dtype=float)
         curve[index] = self.reference(self.target).position  # the pose x* (p^L may be inset from a wall)
         if self.target == "place":
-            return curve, index, None
+            return curve, index, placing_entry(curve, min(model.s, refs.k), refs.k, current.position)
         return curve, index, fixing_entry(curve, refs.k, refs.f, current.position)
 
     def plan(self, arm: Arm, current: Pose4) -> Trajectory:
@@ -210,12 +213,31 @@ class Reset(EndEffectorMotion):
         return through_waypoints(path, self.backend.motion_limits)
 
 
+def planning_start(backend: Backend, arm: Arm) -> Pose4:
+    """Where a primitive's trajectory starts: the commanded x, y, θ (a position-controlled arm
+    does not give way sideways; a simulated drive pushed aside by the held rod would otherwise
+    carry the offset into the next motion) at the measured height (a press stops on the object
+    above its setpoint, and the next motion starts from there)."""
+    commanded, measured = backend.commanded_pose(arm), backend.pose(arm)
+    return Pose4(commanded.x, commanded.y, measured.z, commanded.theta)
+
+
 def lowest_centre_line(reference: Pose4, box: Box, width_m: float) -> float:
     """The lowest the object's centre line can be at a reference's x, y: lying on the floor,
     or on the rim when the point is within d_O of a wall's inner face or beyond it."""
     inner = np.array([box.length_m / 2, box.width_m / 2]) - width_m
     on_floor = bool(np.all(np.abs(reference.position[:2]) < inner))
     return width_m / 2 + (0.0 if on_floor else box.height_m)
+
+
+def placing_entry(template: np.ndarray, s: int, k: int, position: np.ndarray) -> int:
+    """Where the Hover carrying the object to p^L joins the template: the point nearest to the
+    arm among p*_s … p^L, past the packed part. The nearest of all (the paper's rule) can lie on
+    the packed loop: PEF-972's end, grasped outside the −x wall, was carried round the whole
+    outer loop from p*_45 to p*_145, winding the rod up until its first end flew out."""
+    candidates = np.arange(s, k + 1)
+    horizontal = np.linalg.norm(template[candidates, :2] - np.asarray(position)[:2], axis=1)
+    return int(candidates[int(np.argmin(horizontal))])
 
 
 def fixing_entry(template: np.ndarray, k: int, f: int, position: np.ndarray) -> int:

@@ -5,11 +5,12 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import ClassVar
 
+import numpy as np
 from py_trees.common import Access, Status
 
 from leobt.behaviors.base import Leaf
 from leobt.errors import LeobtError
-from leobt.geometry.reference_points import ReferenceParameters, reference_points
+from leobt.geometry.reference_points import ReferenceParameters, fixing_from_held, reference_points
 
 
 class PlanReferences(Leaf):
@@ -55,3 +56,22 @@ class PlanReferences(Leaf):
         self.write("/refs", refs)
         end = ", the object's end" if refs.is_end else ""
         return self.succeed(f"{active.value}: p^L = p*_{refs.k + 1}{end}, p^F = p*_{refs.f + 1}, grasp at {refs.grasping}")
+
+
+class FixAtHeld(Leaf):
+    """/refs.fixing, when p^F lies ahead of p^L, moved with the active arm's jaws to where they
+    really hold the object (``fixing_from_held``): run once the object is placed, before the
+    assistant goes to p^F. On a stiff arm at p^L it changes nothing."""
+
+    KEYS: ClassVar[Mapping[str, Access]] = {"/model": Access.READ, "/active": Access.READ, "/refs": Access.WRITE}
+
+    def update(self) -> Status:
+        assert self.context is not None, "setup() gives the node its context"
+        refs = self.read_optional("/refs")
+        if refs is None:
+            return self.fail("no reference points planned yet")
+        held = self.context.backend.pose(self.read("/active"))
+        moved = fixing_from_held(refs, held, self.read("/model").template, ReferenceParameters())
+        self.write("/refs", moved)
+        shift = float(np.linalg.norm(moved.fixing.position[:2] - refs.fixing.position[:2]))
+        return self.succeed(f"p^F at {moved.fixing}, {shift * 1e3:.1f} mm from the planned one")

@@ -73,14 +73,14 @@ Where the paper is silent leobt decides, and says so here:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from leobt.arms import Arm
 from leobt.geometry.correspondence import cumulative_length, point_at_length_to_end
 from leobt.geometry.frames import frame_yaw, object_frames, template_frames
-from leobt.geometry.pose import Pose4, gripper_yaw
+from leobt.geometry.pose import Pose4, gripper_yaw, wrap_angle
 from leobt.geometry.template import Template
 
 
@@ -268,6 +268,23 @@ def reference_points(
         is_end=k == end_index(template, params.end_margin_m),
         grasp_heading=frame_yaw(skeleton_frames[min(g, len(skeleton_frames) - 1)]),
     )
+
+
+def fixing_from_held(refs: ReferencePoints, held: Pose4, template: Template, params: ReferenceParameters) -> ReferencePoints:
+    """p^F ahead of p^L (f > k) carried along with the jaws as they really hold the object:
+    its offset from p^L turned by the jaws' yaw error and moved with their position. The held
+    object leaves the jaws straight from where they are, not from where they were sent (a
+    simulated drive stopped 10 mm off p^L by the bent rod's push). p^F behind p^L stays: the
+    placed part lies where it lies."""
+    if refs.f <= refs.k:
+        return refs
+    turn = wrap_angle(2 * (held.theta - refs.placing.theta)) / 2  # the jaws' yaw is defined mod π
+    c, s = np.cos(turn), np.sin(turn)
+    offset = refs.fixing.position[:2] - refs.placing.position[:2]
+    point = np.array([held.x + c * offset[0] - s * offset[1], held.y + s * offset[0] + c * offset[1], refs.fixing.z])
+    yaw = gripper_yaw_across(refs.placing.theta + turn)
+    point = inset_from_walls(point, yaw, template, params, closed=True)
+    return replace(refs, fixing=Pose4(point[0], point[1], point[2], yaw))
 
 
 def nearest_arm(skeleton: np.ndarray, arm_bases_xy: dict[Arm, np.ndarray]) -> Arm:

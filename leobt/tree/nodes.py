@@ -17,7 +17,7 @@ from leobt.behaviors.gripper import Gripper
 from leobt.behaviors.loop import LoopUntil
 from leobt.behaviors.motion import Approach, Fix, Hover, Leave, Reset
 from leobt.behaviors.observe import BuildTemplate, ObjectAtRest, Observe
-from leobt.behaviors.references import PlanReferences
+from leobt.behaviors.references import FixAtHeld, PlanReferences
 from leobt.behaviors.roles import ActiveIsNearest, ChooseActiveArm, SwapRoles
 from leobt.behaviors.settle import ObjectLiesFlat, PlanPress
 from leobt.behaviors.timeout import Timeout
@@ -296,6 +296,10 @@ register(NodeType(
         Param("fixing_reach_m", "number", "p^F by the lever: the placed point farthest from p^L within this distance (≤ δ_f, the default: the paper's p^F, δ_f from p^L)", 0.0, minimum=0.0, maximum=1.0, unit="m"),
     ),
     _leaf(PlanReferences), keys=tuple(PlanReferences.KEYS),
+))
+register(NodeType(
+    "fix_at_held", "action", "Move p^F, when it lies ahead of p^L, with the active arm's jaws to where they really hold the placed object (a no-op on a stiff arm at p^L); FAILURE before plan_references.",
+    (), _leaf(FixAtHeld), keys=tuple(FixAtHeld.KEYS),
 ))
 register(NodeType(
     "nothing_outside_box", "condition", "SUCCESS when the last observation sees no object left outside the box.",

@@ -106,6 +106,9 @@ class ScriptedBackend:
     def pose(self, arm: Arm) -> Pose4:
         return self.poses[arm]
 
+    def commanded_pose(self, arm: Arm) -> Pose4:
+        return self.poses[arm]
+
     def home_pose(self, arm: Arm) -> Pose4:
         return self.scenario.arm_spec(arm).home
 

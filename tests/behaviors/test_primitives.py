@@ -226,6 +226,20 @@ def test_the_assistant_joins_the_template_beyond_p_f_never_over_the_active_arm()
     assert fixing_entry(template, 28, 60, right_home) >= 60
 
 
+def test_the_carry_to_p_l_joins_the_template_past_the_packed_part():
+    """PEF-972's end, grasped outside the −x wall: the nearest template point is on the packed
+    outer loop (p*_45); the carry joins at p*_s … p^L instead, never winding round the loop."""
+    from leobt.behaviors.motion import placing_entry
+
+    template = spiral_template(parse_box("270x207x80"), parse_object("PEF-972")).points
+    grasp = np.array([-0.148, -0.018])
+    nearest = int(np.argmin(np.linalg.norm(template[:, :2] - grasp, axis=1)))
+    assert nearest < 60
+    entry = placing_entry(template, 142, 145, grasp)
+    assert 142 <= entry <= 145
+    assert entry == 142 + int(np.argmin(np.linalg.norm(template[142:146, :2] - grasp, axis=1)))
+
+
 @pytest.mark.parametrize(
     ("grasping", "expected_z"),
     [

@@ -7,7 +7,8 @@ import pytest
 
 from leobt.arms import Arm
 from leobt.catalog import parse_box, parse_object
-from leobt.geometry.reference_points import ReferenceParameters, inset_from_walls, nearest_arm, reference_points
+from leobt.geometry.pose import Pose4
+from leobt.geometry.reference_points import ReferenceParameters, fixing_from_held, inset_from_walls, nearest_arm, reference_points
 from leobt.geometry.template import spiral_template
 
 BOX, PEF = parse_box("270x207x80"), parse_object("PEF-972")
@@ -209,3 +210,26 @@ def test_a_fixing_point_behind_p_l_is_the_template_point_with_the_jaws_across():
     assert refs.fixing.position[:2] == pytest.approx(template.points[refs.f, :2], abs=0.02)  # up to the wall inset
     tangent = template.points[refs.f + 1, :2] - template.points[refs.f - 1, :2]
     assert abs(np.cos(refs.fixing.theta - np.arctan2(tangent[1], tangent[0]))) < 0.05
+
+
+def test_a_fixing_point_ahead_moves_with_the_jaws_where_they_really_hold_the_object():
+    """Right's third cycle for PEF-972: the jaws stopped 10 mm beside p^L and 5° off its yaw
+    (a bent rod pushed them): p^F keeps its offset from the jaws, turned with them."""
+    template = spiral_template(BOX, PEF, points=150)
+    refs = reference_points(template, 100, straight_skeleton(0.3), Arm.RIGHT, PARAMS, previous_k=63)
+    turn = np.radians(5.0)
+    held = Pose4(refs.placing.x, refs.placing.y + 0.01, refs.placing.z, refs.placing.theta + turn + np.pi)  # θ mod π
+    moved = fixing_from_held(refs, held, template, PARAMS)
+    planned = refs.fixing.position[:2] - refs.placing.position[:2]
+    c, s = np.cos(turn), np.sin(turn)
+    expected = held.position[:2] + [c * planned[0] - s * planned[1], s * planned[0] + c * planned[1]]
+    assert moved.fixing.position[:2] == pytest.approx(expected, abs=1e-9)  # inside the walls' inset here
+    assert math.remainder(moved.fixing.theta - refs.fixing.theta - turn, math.pi) == pytest.approx(0.0, abs=1e-9)
+    assert moved.fixing.z == refs.fixing.z and moved.placing == refs.placing
+
+
+def test_a_fixing_point_behind_p_l_stays_where_the_placed_object_lies():
+    template = spiral_template(BOX, PEF, points=150)
+    refs = reference_points(template, 0, straight_skeleton(PEF.length_m), Arm.LEFT, PARAMS)
+    held = Pose4(refs.placing.x + 0.01, refs.placing.y, refs.placing.z, refs.placing.theta + 0.1)
+    assert fixing_from_held(refs, held, template, PARAMS) == refs

@@ -29,7 +29,7 @@ from leobt.arms import Arm
 from leobt.backends.base import Capability, CommandState, CommandStatus, Fault
 from leobt.backends.mujoco.camera import DepthCamera
 from leobt.backends.mujoco.chain import Chain
-from leobt.backends.mujoco.gripper import FINGER_THICKNESS_M, LINEAR_DRIVE, PALM_OVERHANG_M, YAW_DRIVE, GripperGeometry
+from leobt.backends.mujoco.gripper import FINGER_THICKNESS_M, HORIZONTAL_DRIVE, LINEAR_DRIVE, PALM_OVERHANG_M, YAW_DRIVE, GripperGeometry
 from leobt.backends.mujoco.mjcf import (
     DRIVE_AXES,
     OBSTACLE_GEOMS,
@@ -125,7 +125,7 @@ class MuJoCoBackend:
         self._drive_actuators = {
             arm: np.array([self.model.actuator(drive_joint(arm, axis)).id for axis in DRIVE_AXES]) for arm in Arm
         }
-        self._feed_forward_s = np.array([LINEAR_DRIVE.kv / LINEAR_DRIVE.kp] * 3 + [YAW_DRIVE.kv / YAW_DRIVE.kp])
+        self._feed_forward_s = np.array([HORIZONTAL_DRIVE.kv / HORIZONTAL_DRIVE.kp] * 2 + [LINEAR_DRIVE.kv / LINEAR_DRIVE.kp, YAW_DRIVE.kv / YAW_DRIVE.kp])
         self._fingers = {
             arm: [int(self.model.geom(finger_geom(arm, side)).id) for side in (-1, 1)] for arm in Arm
         }
@@ -220,6 +220,10 @@ class MuJoCoBackend:
         """The measured tool pose: where the drive got the gripper (on the object when pressing)."""
         return Pose4.from_array(self.data.qpos[self._drive_qpos[arm]])
 
+    def commanded_pose(self, arm: Arm) -> Pose4:
+        """The drive's setpoint (the pose its PD actuators pull the gripper towards)."""
+        return Pose4.from_array(self._arms[arm].pose)
+
     def home_pose(self, arm: Arm) -> Pose4:
         return self.scenario.arm_spec(arm).home
 
@@ -285,14 +289,14 @@ class MuJoCoBackend:
         if self._fault is not None:
             return str(self._fault)
         start = trajectory.sample(0.0).position
-        # From where the arm is (measured: a pressing gripper stops on the object) or where it was sent.
-        gaps = []
-        for current in (self.pose(arm).as_array(), self._arms[arm].pose):
-            offset = float(np.linalg.norm(start[:3] - current[:3]))
-            turn = abs(math.remainder(float(start[3] - current[3]), 2 * math.pi))
-            gaps.append((offset, turn))
-        if all(offset > START_TOLERANCE_M or turn > START_TOLERANCE_RAD for offset, turn in gaps):
-            offset, turn = gaps[0]
+        # Each of x, y, z and θ from where the arm is (measured: a pressing gripper stops on the
+        # object, a held rod pushes it aside) or where it was sent.
+        poses = np.array([self.pose(arm).as_array(), self._arms[arm].pose])
+        horizontal = float(np.min(np.linalg.norm(start[:2] - poses[:, :2], axis=1)))
+        vertical = float(np.min(np.abs(start[2] - poses[:, 2])))
+        offset = math.hypot(horizontal, vertical)
+        turn = float(np.min(np.abs(np.remainder(start[3] - poses[:, 3] + math.pi, 2 * math.pi) - math.pi)))
+        if offset > START_TOLERANCE_M or turn > START_TOLERANCE_RAD:
             return (
                 f"the {arm.value} arm's trajectory starts at {Pose4.from_array(start)}, "
                 f"{offset * 1e3:.1f} mm and {math.degrees(turn):.1f}° from the arm at {self.pose(arm)}"

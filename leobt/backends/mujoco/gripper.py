@@ -13,9 +13,13 @@ closing axis with the pads' torsional friction (leobt.backends.mujoco.mjcf, docs
 
 The drive: the gripper is a 0.4 kg body on joints x, y, z, θ (gravity compensated, like an arm
 holding its tool), each driven towards the trajectory by a PD actuator with the trajectory's
-velocity as feed-forward, saturated at 60 N and 5 N·m (PyBullet's drive, tuned on its own, is 20 N). So a
-closed gripper sent below the object's surface (Fix) presses on it with at most that force and
-stops there, instead of cutting through it.
+velocity as feed-forward. Down, it is saturated at 60 N (PyBullet's drive, tuned on its own, is
+20 N), so a closed gripper sent below the object's surface (Fix) presses on it with at most that
+force and stops there, instead of cutting through it; θ at 5 N·m. Sideways the arm holds its
+position, as a UR arm under position control does up to its safety system's default force limit
+of 150 N: x and y are driven at 200 rad/s (16 kN/m; 2/3 of the 300 Hz step's stability bound).
+With the vertical drive's 4 kN/m there, a bent PEF rod held at p^L pushed the gripper 10 mm
+aside, and the jaws, once open, sprang back onto it (PEF-972's third cycle in 270x207x80).
 """
 
 from __future__ import annotations
@@ -47,6 +51,10 @@ JAW_FRICTION_SOLIMP = (0.9999, 0.9999, 0.001)
 creeps at τ·R, R = (1 − 0.9999)/0.9999 over the held rod's inertia (the backend sets it)."""
 DRIVE_FREQUENCY_RAD_S = 100.0
 """The drive's natural frequency: stiff enough to follow within ~0.1 mm, soft enough for the step."""
+HORIZONTAL_FORCE_N = 150.0
+"""Sideways the drive gives way only above a UR arm's default safety force limit."""
+HORIZONTAL_FREQUENCY_RAD_S = 200.0
+"""Sideways the drive is stiff (16 kN/m): ω·dt = 0.67 at the 300 Hz step (stable below 1)."""
 
 
 @dataclass(frozen=True)
@@ -97,10 +105,11 @@ class DriveGains:
     limit: float
 
     @classmethod
-    def critically_damped(cls, inertia: float, limit: float) -> DriveGains:
-        kp = inertia * DRIVE_FREQUENCY_RAD_S**2
+    def critically_damped(cls, inertia: float, limit: float, frequency: float = DRIVE_FREQUENCY_RAD_S) -> DriveGains:
+        kp = inertia * frequency**2
         return cls(kp=kp, kv=2 * math.sqrt(kp * inertia), limit=limit)
 
 
 LINEAR_DRIVE = DriveGains.critically_damped(GRIPPER_MASS_KG, DRIVE_FORCE_N)
+HORIZONTAL_DRIVE = DriveGains.critically_damped(GRIPPER_MASS_KG, HORIZONTAL_FORCE_N, HORIZONTAL_FREQUENCY_RAD_S)
 YAW_DRIVE = DriveGains.critically_damped(GRIPPER_INERTIA_KGM2, DRIVE_TORQUE_NM)

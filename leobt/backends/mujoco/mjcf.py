@@ -39,6 +39,7 @@ from leobt.backends.mujoco.gripper import (
     JAW_FRICTION_SOLIMP,
     JAW_INERTIA_KGM2,
     JAW_MASS_KG,
+    HORIZONTAL_DRIVE,
     LINEAR_DRIVE,
     PALM_OVERHANG_M,
     YAW_DRIVE,
@@ -249,7 +250,7 @@ def scene_xml(scenario: Scenario, options: MuJoCoOptions, rod: RodDiscretization
     actuators = _sub(root, "actuator")
     for arm in Arm:
         for axis in DRIVE_AXES:
-            gains = YAW_DRIVE if axis == "yaw" else LINEAR_DRIVE
+            gains = {"yaw": YAW_DRIVE, "x": HORIZONTAL_DRIVE, "y": HORIZONTAL_DRIVE}.get(axis, LINEAR_DRIVE)
             _sub(actuators, "general", name=drive_joint(arm, axis), joint=drive_joint(arm, axis),
                  gainprm=_f(gains.kp), biastype="affine", biasprm=_f(0, -gains.kp, -gains.kv), forcerange=_f(-gains.limit, gains.limit))
     exclusions = _sub(root, "contact")

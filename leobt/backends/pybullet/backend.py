@@ -230,6 +230,10 @@ class PyBulletBackend:
     def pose(self, arm: Arm) -> Pose4:
         return self._arms[arm].gripper.pose()
 
+    def commanded_pose(self, arm: Arm) -> Pose4:
+        """The drive constraint's target."""
+        return Pose4.from_array(self._arms[arm].commanded)
+
     def home_pose(self, arm: Arm) -> Pose4:
         return self.scenario.arm_spec(arm).home
 

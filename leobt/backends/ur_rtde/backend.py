@@ -184,6 +184,11 @@ class URRTDEBackend:
     def pose(self, arm: Arm) -> Pose4:
         return self._arms[arm].measured
 
+    def commanded_pose(self, arm: Arm) -> Pose4:
+        """The measured pose: a UR arm under position control is where it was sent (within
+        its tracking error, which the start check of every motion bounds)."""
+        return self._arms[arm].measured
+
     def home_pose(self, arm: Arm) -> Pose4:
         return self.cell.arms[arm].home
 

@@ -11,6 +11,7 @@ from mujoco_scenes import grip, move, rod_point, short_scenario, swing
 from leobt.arms import Arm
 from leobt.backends.base import CommandState
 from leobt.backends.mujoco.backend import MuJoCoBackend
+from leobt.backends.mujoco.mjcf import gripper_body
 from leobt.motion import MotionLimits, point_to_point
 
 
@@ -112,6 +113,39 @@ def test_closing_a_pressing_gripper_again_does_not_take_hold_of_the_rod(backend)
     assert backend.gripper_closed(Arm.LEFT) and not backend.holding(Arm.LEFT)
     assert move(backend, Arm.LEFT, [beside[0], beside[1], 0.15, 0.0]).state is CommandState.SUCCEEDED
     assert rod_point(backend, 0.65)[2] == pytest.approx(point[2], abs=0.003)
+
+
+def test_a_press_stops_on_the_rod_below_its_setpoint_and_the_setpoint_is_the_last_goal(backend):
+    """commanded_pose is the drive's setpoint: sent below the rod's surface, the press stops on
+    it (pose) while the setpoint (commanded_pose) is the Fix's goal, where the next plan starts."""
+    target = press(backend, Arm.LEFT, 0.5)
+    goal = [target[0], target[1], target[2] + backend.scenario.leo.width_m / 2 + backend.gripper.reach_below_m - 0.004, 0.0]
+    assert backend.commanded_pose(Arm.LEFT).as_array() == pytest.approx(goal, abs=1e-9)
+    assert backend.pose(Arm.LEFT).z > goal[2] + 0.002
+    assert backend.pose(Arm.LEFT).position[:2] == pytest.approx(goal[:2], abs=5e-4)
+
+
+def test_sideways_the_drive_holds_like_a_position_controlled_arm_and_gives_way_down():
+    """40 N on the gripper for 0.5 s: sideways it yields ~2.5 mm (16 kN/m, a UR arm under
+    position control), downwards ~10 mm (4 kN/m: Fix presses with a force, not a position)."""
+    sim = MuJoCoBackend(short_scenario())
+    try:
+        body = sim.model.body(gripper_body(Arm.LEFT)).id
+        shifts = []
+        for direction in ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]):
+            start = sim.pose(Arm.LEFT).position
+            for _ in range(round(0.5 / sim.control_period_s)):
+                sim.data.xfrc_applied[body, :3] = 40.0 * np.array(direction)
+                sim.step()
+            shifts.append(float(np.dot(sim.pose(Arm.LEFT).position - start, direction)))
+            sim.data.xfrc_applied[body, :3] = 0.0
+            for _ in range(round(0.5 / sim.control_period_s)):
+                sim.step()
+        assert shifts[0] == pytest.approx(0.0025, abs=0.0005) and shifts[1] == pytest.approx(0.0025, abs=0.0005)
+        assert shifts[2] == pytest.approx(0.010, abs=0.001)
+        assert sim.commanded_pose(Arm.LEFT) == sim.scenario.arm_spec(Arm.LEFT).home  # it never moved the setpoint
+    finally:
+        sim.close()
 
 
 def test_the_bent_rod_springs_back_when_released(backend):

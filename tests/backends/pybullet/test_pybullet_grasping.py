@@ -1,6 +1,7 @@
 """Grasp, lift, follow, release, press, spring back: the rod behaves like a held foam rod."""
 
 import numpy as np
+import pytest
 from leobt.arms import Arm
 from leobt.backends.base import CommandState
 from leobt.motion.polyline import distance_to_polyline
@@ -133,3 +134,17 @@ def test_a_rod_bent_by_hand_springs_back_when_released(make_backend):
     # rod may have turned in the left jaws about their closing axis (the tool's y) when the right
     # one let go, which moves the end along x and z only.
     assert abs(back[0, 1] - rest[0, 1]) < 0.01
+
+
+def test_a_press_stops_on_the_rod_below_its_setpoint_and_the_setpoint_is_the_last_goal(make_backend):
+    """commanded_pose is the drive constraint's target: sent 10 mm into the rod, the closed
+    gripper stops on it (pose) while the target stays the goal, where the next plan starts."""
+    backend = make_backend("PEF-360")
+    spot = _middle(backend)
+    assert gripper(backend, Arm.LEFT, close=True).state is OK
+    assert move(backend, Arm.LEFT, [spot[0], spot[1], 0.12, 0.0]).state is OK
+    top = spot[2] + backend.scenario.leo.width_m / 2
+    goal = [spot[0], spot[1], top + backend.geometry.jaws.reach_below_m - 0.01, 0.0]
+    move(backend, Arm.LEFT, goal)
+    assert backend.commanded_pose(Arm.LEFT).as_array() == pytest.approx(goal, abs=1e-9)
+    assert backend.pose(Arm.LEFT).z > goal[2] + 0.002
