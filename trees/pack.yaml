@@ -54,9 +54,26 @@ root:
       - selector:
           name: flatten-if-needed
           memory: true
-          children:
-            - object_lies_flat: {tolerance_m: 0.012}
-            - subtree: {file: press.yaml}
+          children:  # up to 3 presses; then, flat or not, the final look's e decides
+            - loop_until:
+                name: flatten
+                max_iterations: 3  # a press can raise another place (a stiff end springs up as a bend goes down)
+                condition: {object_lies_flat: {tolerance_m: 0.012}}
+                child:
+                  sequence:
+                    name: press-and-look
+                    children:
+                      - subtree: {file: press.yaml}
+                      - retry:
+                          name: look-after-press
+                          attempts: 8
+                          child:
+                            sequence:
+                              name: still-after-press
+                              children:
+                                - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
+                                - observe: {history: replace}
+            - success
       - sequence:
           name: clear-view
           children:

@@ -53,11 +53,11 @@ def test_a_backend_without_a_camera_is_refused_naming_the_node():
     with pytest.raises(CapabilityError) as caught:
         check_capabilities(spec, {Capability.MOTION, Capability.GRIPPER}, "backend 'blind'")
     lines = str(caught.value).splitlines()
-    # the four observe nodes (first look, each cycle's look, the look again after a change, final
-    # look) and the two looks' object_at_rest
-    assert len(lines) == 6
+    # the five observe nodes (first look, each cycle's look, the look again after a change, the
+    # look after a last press, final look) and the three looks' object_at_rest
+    assert len(lines) == 8
     assert all(("observe" in line or "object_at_rest" in line) and "needs camera, which backend 'blind' lacks" in line for line in lines)
-    assert sum("pack.yaml:" in line for line in lines) == 4 and sum("change.yaml:" in line for line in lines) == 2
+    assert sum("pack.yaml:" in line for line in lines) == 6 and sum("change.yaml:" in line for line in lines) == 2
 
 
 def test_the_schema_refuses_what_the_loader_refuses():
