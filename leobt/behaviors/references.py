@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from typing import ClassVar
 
@@ -45,12 +46,20 @@ class PlanReferences(Leaf):
             fixing_reach_m=fixing_reach_m,
         )
 
+    def room_for_both(self) -> ReferenceParameters:
+        """The parameters with δ_f at least two gripper radii: the paper's 100 mm is for 38 mm
+        rods; NL-600's 127 mm jaws at p^L and the assistant's press 100 mm on met (their palms
+        are 82 mm in radius)."""
+        assert self.context is not None, "setup() gives the node its context"
+        radius = self.context.backend.gripper_size_m[0]
+        return dataclasses.replace(self.parameters, delta_f_m=max(self.parameters.delta_f_m, 2 * radius))
+
     def update(self) -> Status:
         try:
             model, active = self.read("/model"), self.read("/active")
             previous = self.read_optional("/refs")
             previous_k = previous.k if previous is not None else None
-            refs = reference_points(model.template, model.s, model.skeleton, active, self.parameters, previous_k)
+            refs = reference_points(model.template, model.s, model.skeleton, active, self.room_for_both(), previous_k)
         except (LeobtError, ValueError) as error:
             return self.fail(f"reference points: {error}")
         self.write("/refs", refs)

@@ -287,7 +287,7 @@ register(NodeType(
     "plan_references", "action", "Plan p^L, p^G, p^F and their poses x* for the active arm (reference point generator).",
     (
         Param("placing_offset_m", "number", "δ_l: distance of p^L from the box's j_B axis", 0.05, minimum=0.0, maximum=1.0, unit="m"),
-        Param("fixing_distance_m", "number", "δ_f: distance of p^F from p^L", 0.10, minimum=0.0, exclusive_minimum=True, maximum=1.0, unit="m"),
+        Param("fixing_distance_m", "number", "δ_f: distance of p^F from p^L (at least two gripper radii, Backend.gripper_size_m, so the grippers do not meet)", 0.10, minimum=0.0, exclusive_minimum=True, maximum=1.0, unit="m"),
         Param("min_advance_m", "number", "least arc length past the packed part for p^L", 0.15, minimum=0.0, maximum=2.0, unit="m"),
         Param("wall_clearance_m", "number", "room between the placing gripper's footprint (at its yaw) and the walls: p^L's pose is inset by it (a bent stiff rod pushes the held gripper 4-7 mm outwards)", 0.012, minimum=0.0, maximum=0.2, unit="m"),
         Param("end_margin_m", "number", "the last cycle grasps and places the object this far from its end", 0.03, minimum=0.0, maximum=0.5, unit="m"),

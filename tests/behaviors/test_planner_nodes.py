@@ -70,6 +70,21 @@ def test_placing_point_is_delta_l_from_the_j_axis_on_the_active_side(scenario, t
     assert np.linalg.norm(refs.fixing.position[:2] - refs.placing.position[:2]) >= 0.1
 
 
+def test_wide_grippers_get_at_least_two_radii_between_p_l_and_p_f(scenario, tmp_path):
+    """NL-600's palms are 82 mm in radius: the paper's δ_f = 100 mm would put them together."""
+    template = spiral_template(scenario.box, scenario.leo)
+    skeleton = scenario.start_centreline(60)
+    perception = Perception(True, "", skeleton=skeleton, outside_points=skeleton)
+    Blackboard.set("/model", HybridModel.build(perception, template))
+    Blackboard.set("/active", Arm.LEFT)
+    backend = ScriptedBackend(scenario)
+    backend.gripper_size_m = (0.082, 0.17)
+    status, _ = tick_once("plan_references: {fixing_distance_m: 0.10}", tmp_path, backend)
+    assert status == "SUCCESS"
+    refs = Blackboard.get("/refs")
+    assert np.linalg.norm(refs.fixing.position[:2] - refs.placing.position[:2]) >= 0.164 - template.spacing_m
+
+
 def test_the_cycle_guard_stops_a_loop_that_does_not_end(scenario, tmp_path):
     backend = ScriptedBackend(scenario)
     tree = tree_from_yaml("root:\n  next_cycle: {max_cycles: 2}\n", tmp_path, backend)

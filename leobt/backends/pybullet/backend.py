@@ -173,7 +173,12 @@ class PyBulletBackend:
             return
         start = np.asarray(trajectory.sample(0.0).position)
         measured = state.gripper.pose().position
-        gap = float(min(np.linalg.norm(start[:3] - state.commanded[:3]), np.linalg.norm(start[:3] - measured)))
+        # x, y and z each from where the gripper is or where it was sent (a press stops on the
+        # object above its target; the held rod pushes it aside)
+        positions = np.array([state.commanded[:3], measured])
+        horizontal = float(np.min(np.linalg.norm(start[:2] - positions[:, :2], axis=1)))
+        vertical = float(np.min(np.abs(start[2] - positions[:, 2])))
+        gap = math.hypot(horizontal, vertical)
         if gap > START_TOLERANCE_M:
             state.status = CommandStatus(
                 CommandState.FAILED,
