@@ -205,11 +205,24 @@ class URRTDEBackend:
 
     def capture(self) -> DepthFrame:
         frame = self._twin.capture() if self._camera is None else self._camera.capture()
+        if self._camera is not None and not isinstance(self._camera, RecordedFramesCamera):
+            frame = self._with_grippers(frame)
         if isinstance(self._camera, RecordedFramesCamera) and self._camera.exhausted:
             self._stop_all(f"the recorded frames are exhausted: all {len(self._camera.paths)} of {self._camera.folder} were played")
         if self._recorder is not None:
             self._recorder.save(frame)
         return frame
+
+    def _with_grippers(self, frame: DepthFrame) -> DepthFrame:
+        """A live frame with both grippers where the arms measure them (perception's robot
+        self-filter, perception/tools.py): a square of the gripper's radius about the TCP, its
+        fingertips at the TCP. A recorded frame keeps what it was saved with: the arms are
+        elsewhere when it is played."""
+        if len(frame.tools):
+            return frame
+        rows = [[*self.pose(arm).as_array(), config.gripper.radius_m, config.gripper.radius_m, 0.0]
+                for arm, config in self.cell.arms.items()]
+        return replace(frame, tools=np.array(rows))
 
     def time(self) -> float:
         return self._clock_s if self.dry_run else time.monotonic() - self._started

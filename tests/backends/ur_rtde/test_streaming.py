@@ -223,5 +223,10 @@ def test_capture_and_the_cell_geometry_come_from_the_camera_and_the_calibration(
     backend, _ = real_backend()
     frame = backend.capture()
     assert frame.depth.shape == (48, 64)
+    # the grippers where the arms measure them, for perception's self-filter
+    assert frame.tools.shape == (2, 7)
+    for row, arm in zip(frame.tools, backend.cell.arms):
+        assert row[:4] == pytest.approx(backend.pose(arm).as_array())
+        assert row[4] == row[5] == backend.cell.arms[arm].gripper.radius_m and row[6] == 0.0
     assert backend.base_xy(Arm.LEFT) == pytest.approx([-0.435, -0.05])
     assert math.isclose(backend.home_pose(Arm.RIGHT).x, 0.195)
