@@ -1,7 +1,8 @@
 """The end-effector primitives A = {Hover, Approach, Fix, Leave, Reset} (paper, Action Primitives).
 
 Each plans a jerk-limited trajectory from the commanded x, y, θ at the measured height
-(``planning_start``, leobt.motion.follow) and starts it; the node is RUNNING until the backend reports it complete. The commanded poses u:
+(``planning_start``, leobt.motion.follow) and starts it; the node is RUNNING until the
+backend reports it complete. The commanded poses u:
 
 - Hover: Δh above a reference, following the object's curve P^O (grasp) or the template P*
   (place, fix) rather than a straight line at constant height: u = [x*, y*, z* + Δh, θ*].

@@ -5,7 +5,8 @@ often propped up on the rim. Seen from above it is a blob about as long as it is
 polar rays from the box centre then run along it (their sections cut it lengthwise, and the
 skeleton crosses it sideways: PEF-972's last look, 43° off), and the geodesic graph finds too
 few slices. A stub is straight over so short a length, so its axis is the line from its root
-(the points next to the box) to its farthest point, and its sections are slices across it.
+(the band of points next to the box) to its tip (the band farthest from the box), and its
+sections are slices across it.
 """
 
 from __future__ import annotations

@@ -11,6 +11,7 @@ from mujoco_scenes import grip, move, rod_point, short_scenario, swing
 from leobt.arms import Arm
 from leobt.backends.base import CommandState
 from leobt.backends.mujoco.backend import MuJoCoBackend
+from leobt.backends.mujoco.gripper import HORIZONTAL_DRIVE, LINEAR_DRIVE
 from leobt.backends.mujoco.mjcf import gripper_body
 from leobt.motion import MotionLimits, point_to_point
 
@@ -141,8 +142,10 @@ def test_sideways_the_drive_holds_like_a_position_controlled_arm_and_gives_way_d
             sim.data.xfrc_applied[body, :3] = 0.0
             for _ in range(round(0.5 / sim.control_period_s)):
                 sim.step()
-        assert shifts[0] == pytest.approx(0.0025, abs=0.0005) and shifts[1] == pytest.approx(0.0025, abs=0.0005)
-        assert shifts[2] == pytest.approx(0.010, abs=0.001)
+        sideways, down = 40.0 / HORIZONTAL_DRIVE.kp, 40.0 / LINEAR_DRIVE.kp  # 2.5 mm and 10 mm
+        assert shifts[0] == pytest.approx(sideways, rel=0.2) and shifts[1] == pytest.approx(sideways, rel=0.2)
+        assert shifts[2] == pytest.approx(down, rel=0.1)
+        assert sideways < 0.003 < 0.009 < down
         assert sim.commanded_pose(Arm.LEFT) == sim.scenario.arm_spec(Arm.LEFT).home  # it never moved the setpoint
     finally:
         sim.close()
