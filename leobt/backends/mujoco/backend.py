@@ -46,15 +46,13 @@ from leobt.backends.registry import BackendError
 from leobt.backends.sim import guards
 from leobt.backends.sim.jaws import enclosed_segments
 from leobt.backends.sim.rod import RodDiscretization
+from leobt.backends.sim.start_check import START_TOLERANCE_M, START_TOLERANCE_RAD, start_offset
 from leobt.geometry.pose import Pose4
 from leobt.motion.limits import MotionLimits
 from leobt.motion.trajectory import Trajectory
 from leobt.perception.frame import DepthFrame
 from leobt.scenario import Scenario, with_seed
 
-START_TOLERANCE_M = 0.005
-START_TOLERANCE_RAD = 0.05
-"""How far a trajectory's start may be from the arm's pose (a plan made from a stale pose)."""
 GRIPPER_PENETRATION_M = 0.003
 """How deep a finger or palm may go into the table or a wall before it counts as a collision."""
 _INSTABILITY_WARNINGS = {
@@ -289,13 +287,7 @@ class MuJoCoBackend:
         if self._fault is not None:
             return str(self._fault)
         start = trajectory.sample(0.0).position
-        # Each of x, y, z and θ from where the arm is (measured: a pressing gripper stops on the
-        # object, a held rod pushes it aside) or where it was sent.
-        poses = np.array([self.pose(arm).as_array(), self._arms[arm].pose])
-        horizontal = float(np.min(np.linalg.norm(start[:2] - poses[:, :2], axis=1)))
-        vertical = float(np.min(np.abs(start[2] - poses[:, 2])))
-        offset = math.hypot(horizontal, vertical)
-        turn = float(np.min(np.abs(np.remainder(start[3] - poses[:, 3] + math.pi, 2 * math.pi) - math.pi)))
+        offset, turn = start_offset(start, np.array([self.pose(arm).as_array(), self._arms[arm].pose]))
         if offset > START_TOLERANCE_M or turn > START_TOLERANCE_RAD:
             return (
                 f"the {arm.value} arm's trajectory starts at {Pose4.from_array(start)}, "

@@ -41,15 +41,13 @@ from leobt.backends.sim.depth_noise import noisy_depth
 from leobt.backends.sim.guards import mm_text
 from leobt.backends.sim.jaws import enclosed_segments
 from leobt.backends.sim.rod import RodDiscretization
+from leobt.backends.sim.start_check import START_TOLERANCE_M, start_offset
 from leobt.backends.sim.ur3 import mount_facing
 from leobt.geometry.pose import Pose4
 from leobt.motion.limits import MotionLimits
 from leobt.motion.trajectory import Trajectory
 from leobt.perception.frame import DepthFrame
 from leobt.scenario import Scenario, with_seed
-
-START_TOLERANCE_M = 0.005
-"""How far a trajectory may start from where the arm is commanded to be."""
 
 RELEASE_MARGIN_M = 0.004
 """Fingers stopped while opening have released the object if they parted this much wider than it."""
@@ -172,13 +170,7 @@ class PyBulletBackend:
         if self._refuse_if_faulted(state):
             return
         start = np.asarray(trajectory.sample(0.0).position)
-        measured = state.gripper.pose().position
-        # x, y and z each from where the gripper is or where it was sent (a press stops on the
-        # object above its target; the held rod pushes it aside)
-        positions = np.array([state.commanded[:3], measured])
-        horizontal = float(np.min(np.linalg.norm(start[:2] - positions[:, :2], axis=1)))
-        vertical = float(np.min(np.abs(start[2] - positions[:, 2])))
-        gap = math.hypot(horizontal, vertical)
+        gap, _ = start_offset(start, np.array([state.commanded, state.gripper.pose().as_array()]))
         if gap > START_TOLERANCE_M:
             state.status = CommandStatus(
                 CommandState.FAILED,
