@@ -127,6 +127,17 @@ class Box:
     def name(self) -> str:
         return f"{_mm(self.length_m)}x{_mm(self.width_m)}x{_mm(self.height_m)}"
 
+    def wall_slabs(self, thickness_m: float) -> tuple[tuple[str, tuple[float, float, float], tuple[float, float, float]], ...]:
+        """The four walls as solids ``thickness_m`` thick outside the inner faces, from the
+        floor to the rim: (name, lower corner, upper corner) in {F_B}; the end walls span the corners."""
+        hl, hw, h, t = self.length_m / 2, self.width_m / 2, self.height_m, thickness_m
+        return (
+            ("−x wall", (-hl - t, -hw - t, 0.0), (-hl, hw + t, h)),
+            ("+x wall", (hl, -hw - t, 0.0), (hl + t, hw + t, h)),
+            ("−y wall", (-hl, -hw - t, 0.0), (hl, -hw, h)),
+            ("+y wall", (-hl, hw, 0.0), (hl, hw + t, h)),
+        )
+
 
 def _mm(value_m: float) -> str:
     return f"{value_m * 1e3:g}"

@@ -65,6 +65,11 @@ Where the paper is silent leobt decides, and says so here:
   does not yet follow the template's next semicircle. So p^F after p^L is δ_f along that
   tangent (PEF-972's cycle 3 on MuJoCo: the template point p*_127 on the inner semicircle lay
   20 mm beside the rod and the press missed it; the tail, freed at the release, sprang up);
+- p^G must leave the open jaws room: a grasp whose fingers would land on a wall's rim (an
+  object lying a few mm from the box, seed 6 of the benches) slides across the object away from
+  the wall by up to the jaws' spare (``grasp_room``); when that is not enough, p^L moves along
+  the template to the nearest k' within ``grasp_slide_m`` whose p̂_k' has room (the object
+  lies at an angle to the wall, so its distance from the wall changes along it);
 - p^F's yaw turns the closed jaws across the object (``gripper_yaw_across``): along it, the
   jaws' 18 mm wide underside pressed 6 mm off a round rod's crest met it with one finger, on
   its flank, and pushed it sideways until it slipped out (PEF-972's cycle 2 on MuJoCo, 2 s
@@ -80,6 +85,7 @@ import numpy as np
 from leobt.arms import Arm
 from leobt.geometry.correspondence import cumulative_length, point_at_length_to_end
 from leobt.geometry.frames import frame_yaw, object_frames, template_frames
+from leobt.geometry.grasp_room import grasp_clear_of_walls, wall_room
 from leobt.geometry.pose import Pose4, gripper_yaw, wrap_angle
 from leobt.geometry.template import Template
 
@@ -100,6 +106,11 @@ class ReferenceParameters:
     finger_thickness_m: float = 0.008
     jaw_length_m: float = 0.030
     fixing_reach_m: float = 0.0  # ≤ δ_f: the paper's p^F (the lever's choice is opt-in, see above)
+    jaw_spare_m: float = 0.010  # (opening − d_O)/2: the simulated grippers open to d_O + 20 mm
+    finger_gap_m: float = 0.002  # a grasp slid across keeps the near finger this far beside the object
+    grasp_clearance_m: float = 0.003  # the open fingers' least room from a wall at the grasp
+    wall_thickness_m: float = 0.005
+    grasp_slide_m: float = 0.10  # how far along the object p^G (and p^L with it) may move to find room
 
 
 @dataclass(frozen=True)
@@ -242,15 +253,12 @@ def reference_points(
     if _nothing_packed(template, s, params) and _nearer_first_end_last(skeleton, template):
         skeleton = skeleton[::-1]
     k = placing_index(template, s, active, params, previous_k)
+    skeleton_frames = object_frames(skeleton)
+    grasping, g = _grasp(template, skeleton, skeleton_frames, k, params)
+    if _room(grasping, template, params) < 0:
+        k, grasping, g = _grasp_with_room(template, s, skeleton, skeleton_frames, k, params)
     f = fixing_index(template, s, k, active, params)
     frames = template_frames(template.points)
-    # p̂_k: clamp to the skeleton's length so a slightly short estimate still gives a grasp.
-    length_to_end = min(float(template.length_to_end[k]), float(cumulative_length(skeleton)[-1]))
-    p_g = point_at_length_to_end(skeleton, np.array([length_to_end]))[0]
-    along = cumulative_length(skeleton)
-    g = int(np.clip(np.searchsorted(along, along[-1] - length_to_end), 0, len(skeleton) - 2))
-    skeleton_frames = object_frames(skeleton)
-    grasp_yaw = _yaw_at(skeleton_frames, g)
     placing_yaw = _yaw_at(frames, k)
     p_l = inset_from_walls(template.points[k], placing_yaw, template, params)
     fixing_point, fixing_yaw = template.points[f], _yaw_at(frames, f)
@@ -262,12 +270,51 @@ def reference_points(
         k=k,
         f=f,
         placing=Pose4(p_l[0], p_l[1], p_l[2], placing_yaw),
-        grasping=Pose4(p_g[0], p_g[1], p_g[2], grasp_yaw),
+        grasping=grasping,
         fixing=Pose4(p_f[0], p_f[1], p_f[2], fixing_yaw),
         active=active,
         is_end=k == end_index(template, params.end_margin_m),
         grasp_heading=frame_yaw(skeleton_frames[min(g, len(skeleton_frames) - 1)]),
     )
+
+
+def _grasp(template: Template, skeleton: np.ndarray, skeleton_frames: np.ndarray, k: int,
+           params: ReferenceParameters) -> tuple[Pose4, int]:
+    """x* at p̂_k, slid across the object off a wall its open jaws would land on, and the
+    skeleton index it lies on. p̂_k's length to the end is clamped to the skeleton's, so a
+    slightly short estimate still gives a grasp."""
+    along = cumulative_length(skeleton)
+    length_to_end = min(float(template.length_to_end[k]), float(along[-1]))
+    p_g = point_at_length_to_end(skeleton, np.array([length_to_end]))[0]
+    g = int(np.clip(np.searchsorted(along, along[-1] - length_to_end), 0, len(skeleton) - 2))
+    centred = Pose4(p_g[0], p_g[1], p_g[2], _yaw_at(skeleton_frames, g))
+    return grasp_clear_of_walls(
+        centred, template.box, params.wall_thickness_m, template.leo.width_m, params.jaw_spare_m,
+        params.finger_thickness_m, params.jaw_length_m, params.grasp_clearance_m, params.finger_gap_m,
+    ), g
+
+
+def _room(grasp: Pose4, template: Template, params: ReferenceParameters) -> float:
+    """The open jaws' room from the walls at a grasp (negative: they would land on one)."""
+    return wall_room(grasp, template.box, params.wall_thickness_m, template.leo.width_m, params.jaw_spare_m,
+                     params.finger_thickness_m, params.jaw_length_m)
+
+
+def _grasp_with_room(template: Template, s: int, skeleton: np.ndarray, skeleton_frames: np.ndarray, k: int,
+                     params: ReferenceParameters) -> tuple[int, Pose4, int]:
+    """The nearest k' (within ``grasp_slide_m`` of arc, past p*_s, not past the end's
+    index) whose grasp p̂_k' has room for the open jaws, with that grasp; k's own grasp
+    when none has. p^L moves with p^G, so the object still goes where it is held."""
+    end = end_index(template, params.end_margin_m)
+    reach = np.abs(template.arclength - template.arclength[k]) <= params.grasp_slide_m + 1e-9
+    candidates = [i for i in np.argsort(np.abs(np.arange(template.count) - k), kind="stable")
+                  if reach[i] and s <= i <= end and i != k]
+    for i in candidates:
+        grasping, g = _grasp(template, skeleton, skeleton_frames, int(i), params)
+        if _room(grasping, template, params) >= 0:
+            return int(i), grasping, g
+    grasping, g = _grasp(template, skeleton, skeleton_frames, k, params)
+    return k, grasping, g
 
 
 def fixing_from_held(refs: ReferencePoints, held: Pose4, template: Template, params: ReferenceParameters) -> ReferencePoints:

@@ -23,24 +23,8 @@ CHECK_RATE_HZ = 250.0
 
 def wall_solids(box: Box, wall_thickness_m: float = DEFAULT_WALL_THICKNESS_M) -> tuple[np.ndarray, np.ndarray]:
     """The four walls as axis-aligned boxes: lower corners (4, 3) and upper corners (4, 3)."""
-    half_l, half_w, t, h = box.length_m / 2, box.width_m / 2, wall_thickness_m, box.height_m
-    lower = np.array(
-        [
-            [half_l, -half_w - t, 0.0],
-            [-half_l - t, -half_w - t, 0.0],
-            [-half_l - t, half_w, 0.0],
-            [-half_l - t, -half_w - t, 0.0],
-        ]
-    )
-    upper = np.array(
-        [
-            [half_l + t, half_w + t, h],
-            [-half_l, half_w + t, h],
-            [half_l + t, half_w + t, h],
-            [half_l + t, -half_w, h],
-        ]
-    )
-    return lower, upper
+    slabs = box.wall_slabs(wall_thickness_m)
+    return np.array([lower for _, lower, _ in slabs]), np.array([upper for _, _, upper in slabs])
 
 
 def distance_to_walls(points: np.ndarray, box: Box, wall_thickness_m: float = DEFAULT_WALL_THICKNESS_M) -> np.ndarray:

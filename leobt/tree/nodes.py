@@ -294,6 +294,7 @@ register(NodeType(
         Param("finger_thickness_m", "number", "a finger's thickness: its outer face is d_O/2 + this from the held centre line", 0.008, minimum=0.0, maximum=0.1, unit="m"),
         Param("jaw_length_m", "number", "the jaws' length along the held object (the footprint turned by the gripper's yaw)", 0.03, minimum=0.0, maximum=0.3, unit="m"),
         Param("fixing_reach_m", "number", "p^F by the lever: the placed point farthest from p^L within this distance (≤ δ_f, the default: the paper's p^F, δ_f from p^L)", 0.0, minimum=0.0, maximum=1.0, unit="m"),
+        Param("jaw_spare_m", "number", "what the open jaws leave beside the object on each side, (opening − d_O)/2 (the simulated grippers open to d_O + 20 mm): a grasp whose open fingers would land on a wall slides across the object, away from it, by up to this less 2 mm", 0.010, minimum=0.0, maximum=0.1, unit="m"),
     ),
     _leaf(PlanReferences), keys=tuple(PlanReferences.KEYS),
 ))

@@ -43,13 +43,7 @@ class Slab:
 
 def box_walls(box: Box, thickness_m: float) -> tuple[Slab, ...]:
     """The four walls of the box B as slabs outside its inner faces, from z = 0 to h_B."""
-    hl, hw, h, t = box.length_m / 2, box.width_m / 2, box.height_m, thickness_m
-    return (
-        Slab("−x wall", np.array([-hl - t, -hw - t, 0.0]), np.array([-hl, hw + t, h])),
-        Slab("+x wall", np.array([hl, -hw - t, 0.0]), np.array([hl + t, hw + t, h])),
-        Slab("−y wall", np.array([-hl, -hw - t, 0.0]), np.array([hl, -hw, h])),
-        Slab("+y wall", np.array([-hl, hw, 0.0]), np.array([hl, hw + t, h])),
-    )
+    return tuple(Slab(name, np.array(lower), np.array(upper)) for name, lower, upper in box.wall_slabs(thickness_m))
 
 
 def mm_text(point) -> str:
