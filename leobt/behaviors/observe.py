@@ -102,8 +102,9 @@ class Observe(Leaf):
 
 class ObjectAtRest(Leaf):
     """SUCCESS when two frames ``interval_s`` apart (backend clock) see P^O within
-    ``tolerance_m`` (mean distance between the two skeletons, both ways); FAILURE naming the
-    shift when the object moved, RUNNING while it waits for the second frame."""
+    ``tolerance_m`` (``skeleton_shift``: the median distance between the two centre lines,
+    both ways); FAILURE naming the shift when the object moved, RUNNING while it waits for the
+    second frame."""
 
     def __init__(self, *, name: str, interval_s: float, tolerance_m: float, remap: Mapping[str, str] | None = None) -> None:
         super().__init__(name=name, remap=remap)
@@ -147,9 +148,12 @@ class ObjectAtRest(Leaf):
 
 
 def skeleton_shift(first: np.ndarray, second: np.ndarray, step_m: float = 0.001) -> float:
-    """The mean distance from each skeleton's points to the other's centre line (sampled
-    every ``step_m``, so the skeletons' own spacing does not count), the larger of the two;
-    an empty skeleton (nothing outside) has not moved from another empty one."""
+    """How far the object moved between two skeletons: the median distance from each one's
+    centre line (sampled every ``step_m``, so the skeletons' own spacing does not count) to the
+    other's, the larger of the two; an empty skeleton (nothing outside) has not moved from
+    another empty one. The median, not the mean: where a skeleton ends is the noisiest thing
+    perception gives (a 40 mm stub's ends moved 6-21 mm between frames of a rod whose true
+    centre line moved 0.3-0.5 mm on average, and the mean read 3.4-9.1 mm)."""
     if len(first) < 2 or len(second) < 2:
         return 0.0 if len(first) == len(second) else float("inf")
 
@@ -157,6 +161,7 @@ def skeleton_shift(first: np.ndarray, second: np.ndarray, step_m: float = 0.001)
         length = float(cumulative_length(skeleton)[-1])
         return point_at_length_to_end(skeleton, np.linspace(0.0, length, max(int(length / step_m), 2)))
 
-    one_way = cKDTree(dense(second)).query(first)[0].mean()
-    other_way = cKDTree(dense(first)).query(second)[0].mean()
+    first_line, second_line = dense(first), dense(second)
+    one_way = np.median(cKDTree(second_line).query(first_line)[0])
+    other_way = np.median(cKDTree(first_line).query(second_line)[0])
     return float(max(one_way, other_way))

@@ -142,3 +142,13 @@ def test_object_at_rest_compares_two_frames_an_interval_apart(scenario, tmp_path
     if status == "FAILURE":  # the mean shift is the rod's move across its axis
         moved_mm = float(tree.root.feedback_message.split("moved ")[1].split(" mm")[0])
         assert moved_mm == pytest.approx(shift_m * 1e3, abs=3.0)
+
+
+def test_the_skeleton_shift_is_the_move_of_the_whole_line_not_of_its_ends():
+    from leobt.behaviors.observe import skeleton_shift
+
+    line = np.column_stack([np.linspace(0.0, 0.04, 5), np.zeros(5), np.full(5, 0.019)])  # a 40 mm stub
+    assert skeleton_shift(line, line + [0.0, 0.004, 0.0]) == pytest.approx(0.004, abs=1e-4)
+    longer = np.vstack([line, [[0.06, 0.0, 0.019]]])  # the second frame sees 20 mm more of its end
+    assert skeleton_shift(line, longer) < 0.001  # the mean distance would read 3.3 mm
+    assert skeleton_shift(line[:0], line[:0]) == 0.0 and skeleton_shift(line, line[:1]) == float("inf")
