@@ -50,10 +50,12 @@ class PlanReferences(Leaf):
     def room_for_both(self) -> ReferenceParameters:
         """The parameters with δ_f at least two gripper radii: the paper's 100 mm is for 38 mm
         rods; NL-600's 127 mm jaws at p^L and the assistant's press 100 mm on met (their palms
-        are 82 mm in radius)."""
+        are 82 mm in radius). The poses at p^L and p^F, once inset from the walls, keep the
+        two radii too."""
         assert self.context is not None, "setup() gives the node its context"
         radius = self.context.backend.gripper_size_m[0]
-        return dataclasses.replace(self.parameters, delta_f_m=max(self.parameters.delta_f_m, 2 * radius))
+        return dataclasses.replace(self.parameters, delta_f_m=max(self.parameters.delta_f_m, 2 * radius),
+                                   grippers_apart_m=2 * radius)
 
     def update(self) -> Status:
         try:

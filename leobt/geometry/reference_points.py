@@ -111,6 +111,7 @@ class ReferenceParameters:
     grasp_clearance_m: float = 0.003  # the open fingers' least room from a wall at the grasp
     wall_thickness_m: float = 0.005
     grasp_slide_m: float = 0.10  # how far along the object p^G (and p^L with it) may move to find room
+    grippers_apart_m: float = 0.0  # least distance between the inset p^L and p^F: two gripper body radii
 
 
 @dataclass(frozen=True)
@@ -261,11 +262,7 @@ def reference_points(
     frames = template_frames(template.points)
     placing_yaw = _yaw_at(frames, k)
     p_l = inset_from_walls(template.points[k], placing_yaw, template, params)
-    fixing_point, fixing_yaw = template.points[f], _yaw_at(frames, f)
-    if f > k:  # ahead of p^L the object is not laid yet: it leaves the jaws straight
-        fixing_point, fixing_yaw = straight_ahead(template, frames, k, params.delta_f_m), placing_yaw
-    fixing_yaw = gripper_yaw_across(fixing_yaw)
-    p_f = inset_from_walls(fixing_point, fixing_yaw, template, params, closed=True)
+    f, p_f, fixing_yaw = _fixing_pose(template, frames, k, f, p_l, placing_yaw, params)
     return ReferencePoints(
         k=k,
         f=f,
@@ -276,6 +273,41 @@ def reference_points(
         is_end=k == end_index(template, params.end_margin_m),
         grasp_heading=frame_yaw(skeleton_frames[min(g, len(skeleton_frames) - 1)]),
     )
+
+
+def _fixing_pose(template: Template, frames: np.ndarray, k: int, f: int, p_l: np.ndarray, placing_yaw: float,
+                 params: ReferenceParameters) -> tuple[int, np.ndarray, float]:
+    """p^F's index, point and yaw: the template point p*_f behind p^L, or δ_f along p^L's
+    tangent ahead of it, inset from the walls. When the inset poses of the two grippers stand
+    closer than ``grippers_apart_m`` (NL-600's end at p*_142 was inset 26 mm from its template point, and the
+    assistant's palm, 145 mm from it, met the active arm's: 2·82 mm needed), p^F moves on: ahead
+    of p^L further along the tangent, behind it to the template point nearest to p*_f (in
+    index) that stands far enough; p*_f itself when none does."""
+    def pose_at(index: int, distance: float) -> tuple[np.ndarray, float]:
+        if index > k:  # ahead of p^L the object is not laid yet: it leaves the jaws straight
+            point, yaw = straight_ahead(template, frames, k, distance), placing_yaw
+        else:
+            point, yaw = template.points[index], _yaw_at(frames, index)
+        yaw = gripper_yaw_across(yaw)
+        return inset_from_walls(point, yaw, template, params, closed=True), yaw
+
+    def far_enough(point: np.ndarray) -> bool:
+        return float(np.linalg.norm(point[:2] - p_l[:2])) >= params.grippers_apart_m - 1e-9
+
+    p_f, yaw = pose_at(f, params.delta_f_m)
+    if far_enough(p_f):
+        return f, p_f, yaw
+    if f > k:
+        for distance in params.delta_f_m + template.spacing_m * np.arange(1, int(params.delta_f_m / template.spacing_m) + 1):
+            point, turned = pose_at(f, float(distance))
+            if far_enough(point):
+                return f, point, turned
+        return f, p_f, yaw
+    for index in sorted(range(k), key=lambda i: abs(i - f)):
+        point, turned = pose_at(index, 0.0)
+        if far_enough(point):
+            return index, point, turned
+    return f, p_f, yaw
 
 
 def _grasp(template: Template, skeleton: np.ndarray, skeleton_frames: np.ndarray, k: int,

@@ -1,5 +1,6 @@
 """The reference point generator: p^L at δ_l from j_B, p^F at δ_f from p^L, p^G on the skeleton."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -233,3 +234,17 @@ def test_a_fixing_point_behind_p_l_stays_where_the_placed_object_lies():
     refs = reference_points(template, 0, straight_skeleton(PEF.length_m), Arm.LEFT, PARAMS)
     held = Pose4(refs.placing.x + 0.01, refs.placing.y, refs.placing.z, refs.placing.theta + 0.1)
     assert fixing_from_held(refs, held, template, PARAMS) == refs
+
+
+@pytest.mark.parametrize(("s", "previous_k", "arm"), [(0, None, Arm.LEFT), (100, 63, Arm.RIGHT)])
+def test_the_inset_poses_of_p_l_and_p_f_keep_the_grippers_apart(s, previous_k, arm):
+    # behind p^L (first cycle) p^F moves to another template point; ahead of it (Right's third
+    # cycle) further along the tangent: either way the two grippers' poses end that far apart
+    template = spiral_template(BOX, PEF, points=150)
+    skeleton = straight_skeleton(PEF.length_m if s == 0 else 0.3)
+    near = reference_points(template, s, skeleton, arm, PARAMS, previous_k)
+    apart = float(np.linalg.norm(near.fixing.position[:2] - near.placing.position[:2]))
+    wide = dataclasses.replace(PARAMS, grippers_apart_m=apart + 0.03)
+    refs = reference_points(template, s, skeleton, arm, wide, previous_k)
+    assert (refs.f < refs.k) == (near.f < near.k) and refs.placing == near.placing
+    assert np.linalg.norm(refs.fixing.position[:2] - refs.placing.position[:2]) >= apart + 0.03 - 1e-9
