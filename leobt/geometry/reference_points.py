@@ -17,9 +17,7 @@ Where the paper is silent leobt decides, and says so here:
   reports k = 26, 64, 110 for its three cycles; leobt then needs a fourth cycle for the last
   254 mm, which the paper's third cycle packs without saying how);
 - when no crossing remains on the active side, or the one found would leave a tail shorter
-  than ``min_advance_m`` that the template turns away from (``straight_tail``: a held rod
-  leaves the jaws straight, and a short tail lying on a straight run of the template is
-  packed where it falls), this cycle places the end: p^L is the template point
+  than ``min_advance_m``, this cycle places the end: p^L is the template point
   ``end_margin_m`` before p*_M (p^G as far from the object's end), so the jaws close on the
   object and not on its rounded tip, which perception places least well; the last few
   centimetres follow the grasp;
@@ -193,24 +191,10 @@ def placing_index(
     for i in crossing:
         k = int(i if abs(x[i]) <= abs(x[i + 1]) else i + 1)
         if k >= s and template.arclength[k] - start_s >= params.min_advance_m - 1e-9:
-            if template.length_to_end[k] < params.min_advance_m and not first_cycle and not straight_tail(template, k):
-                break  # a short tail that would have to turn: place the end itself instead
+            if template.length_to_end[k] < params.min_advance_m and not first_cycle:
+                break  # a tail shorter than one advance: place the end itself instead
             return min(k, end)
     return end
-
-
-def straight_tail(template: Template, k: int) -> bool:
-    """Whether the template from p*_k to p*_M stays within d_O/2 of the straight line along
-    its tangent at p*_k: where the object's rest, leaving the jaws straight, lies on it.
-    PEF-600 in 314x232x80 has 106 mm left past its second crossing, along the top wall; placing
-    its end instead carried it round the −x semicircle and pulled the first cycle's part out
-    of the box on 10 of 10 seeds."""
-    frames = template_frames(template.points)
-    heading = frame_yaw(frames[min(k, len(frames) - 1)])
-    direction = np.array([np.cos(heading), np.sin(heading)])
-    offsets = template.points[k:, :2] - template.points[k, :2]
-    off_line = np.abs(offsets[:, 0] * direction[1] - offsets[:, 1] * direction[0])
-    return bool(off_line.max(initial=0.0) <= template.leo.width_m / 2)
 
 
 def fixing_index(template: Template, s: int, k: int, active: Arm, params: ReferenceParameters) -> int:

@@ -248,22 +248,3 @@ def test_the_inset_poses_of_p_l_and_p_f_keep_the_grippers_apart(s, previous_k, a
     refs = reference_points(template, s, skeleton, arm, wide, previous_k)
     assert (refs.f < refs.k) == (near.f < near.k) and refs.placing == near.placing
     assert np.linalg.norm(refs.fixing.position[:2] - refs.placing.position[:2]) >= apart + 0.03 - 1e-9
-
-
-def test_a_short_tail_along_a_straight_run_of_the_template_is_left_where_the_crossing_leaves_it():
-    # PEF-600 in 314x232x80, Left's second cycle: 109 mm remain past x = −δ_l, along the top wall
-    from leobt.geometry.reference_points import end_index, placing_index, straight_tail
-
-    template = spiral_template(parse_box("314x232x80"), parse_object("PEF-600"), points=150)
-    k = placing_index(template, 60, Arm.LEFT, PARAMS, previous_k=51)
-    assert k < end_index(template, PARAMS.end_margin_m) and template.length_to_end[k] < PARAMS.min_advance_m
-    assert abs(template.points[k, 0] + PARAMS.delta_l_m) <= template.spacing_m
-    assert straight_tail(template, k)
-
-
-def test_a_short_tail_the_template_turns_away_from_is_not_straight():
-    from leobt.geometry.reference_points import straight_tail
-
-    template = spiral_template(BOX, PEF, points=150)  # PEF-972's inner turn after p*_111
-    assert not straight_tail(template, 120) and straight_tail(template, 145)
-    assert straight_tail(spiral_template(BOX, parse_object("PEF-200"), points=150), 0)  # all along the first wall
