@@ -4,9 +4,10 @@ The open fingers stand d_O/2 + spare from the grasped centre line on each side (
 the opening leaves beside the object, (opening − d_O)/2) and are a finger's thickness thick.
 Lowered on an object lying a few millimetres from a wall, the finger on the wall's side lands
 on the rim (seed 6 of the benches lays rods 8-9 mm from the −y wall's outer face where the
-first grasp falls: the open jaws reach 8-10 mm over the wall). The jaws' centre may move across the object, away from the wall, by up to
-spare − a small gap (the near finger must still come down beside the object, not on it);
-closing then holds the object off-centre or pushes it over.
+first grasp falls: the open jaws reach 8-10 mm over the wall). The jaws' centre may move
+across the object, away from the wall, by up to spare − a small gap (the near finger must
+still come down beside the object, not on it); closing then holds the object off-centre or
+pushes it over.
 
 Footprints are rectangles in the box's horizontal plane: the walls as the slabs outside the
 inner faces (``Box.wall_slabs``), the open jaws as their length along the object by the span
