@@ -89,8 +89,7 @@ def grasp_clear_of_walls(grasp: Pose4, box: Box, wall_thickness_m: float, width_
     that gives the open fingers ``clearance_m`` from every wall; the one with the most room
     when no shift gives that much; the grasp itself when it already has it."""
     def room(shift: float) -> float:
-        moved = Pose4(grasp.x - shift * np.sin(grasp.theta), grasp.y + shift * np.cos(grasp.theta), grasp.z, grasp.theta)
-        return wall_room(moved, box, wall_thickness_m, width_m, spare_m, thickness_m, length_m)
+        return wall_room(_slid(grasp, shift), box, wall_thickness_m, width_m, spare_m, thickness_m, length_m)
 
     if room(0.0) >= clearance_m:
         return grasp
@@ -99,5 +98,9 @@ def grasp_clear_of_walls(grasp: Pose4, box: Box, wall_thickness_m: float, width_
     shifts = np.concatenate([[0.0], np.ravel(np.column_stack([steps, -steps]))])
     rooms = np.array([room(shift) for shift in shifts])
     enough = np.nonzero(rooms >= clearance_m)[0]
-    best = shifts[enough[0]] if len(enough) else shifts[int(np.argmax(rooms))]
-    return Pose4(grasp.x - best * np.sin(grasp.theta), grasp.y + best * np.cos(grasp.theta), grasp.z, grasp.theta)
+    return _slid(grasp, shifts[enough[0]] if len(enough) else shifts[int(np.argmax(rooms))])
+
+
+def _slid(grasp: Pose4, shift: float) -> Pose4:
+    """The grasp moved by ``shift`` across the jaws (along the tool's y, towards +y at θ = 0)."""
+    return Pose4(grasp.x - shift * np.sin(grasp.theta), grasp.y + shift * np.cos(grasp.theta), grasp.z, grasp.theta)

@@ -257,7 +257,7 @@ def reference_points(
     skeleton_frames = object_frames(skeleton)
     grasping, g = _grasp(template, skeleton, skeleton_frames, k, params)
     if _room(grasping, template, params) < 0:
-        k, grasping, g = _grasp_with_room(template, s, skeleton, skeleton_frames, k, params)
+        k, grasping, g = _grasp_with_room(template, s, skeleton, skeleton_frames, k, params) or (k, grasping, g)
     f = fixing_index(template, s, k, active, params)
     frames = template_frames(template.points)
     placing_yaw = _yaw_at(frames, k)
@@ -279,10 +279,10 @@ def _fixing_pose(template: Template, frames: np.ndarray, k: int, f: int, p_l: np
                  params: ReferenceParameters) -> tuple[int, np.ndarray, float]:
     """p^F's index, point and yaw: the template point p*_f behind p^L, or δ_f along p^L's
     tangent ahead of it, inset from the walls. When the inset poses of the two grippers stand
-    closer than ``grippers_apart_m`` (NL-600's end at p*_142 was inset 26 mm from its template point, and the
-    assistant's palm, 145 mm from it, met the active arm's: 2·82 mm needed), p^F moves on: ahead
-    of p^L further along the tangent, behind it to the template point nearest to p*_f (in
-    index) that stands far enough; p*_f itself when none does."""
+    closer than ``grippers_apart_m`` (NL-600's end at p*_142 was inset 26 mm from its template
+    point, and the assistant's palm, 145 mm from it, met the active arm's: 2·82 mm needed),
+    p^F moves on: ahead of p^L further along the tangent, behind it to the template point
+    nearest to p*_f (in index) that stands far enough; p*_f itself when none does."""
     def pose_at(index: int, distance: float) -> tuple[np.ndarray, float]:
         if index > k:  # ahead of p^L the object is not laid yet: it leaves the jaws straight
             point, yaw = straight_ahead(template, frames, k, distance), placing_yaw
@@ -333,10 +333,10 @@ def _room(grasp: Pose4, template: Template, params: ReferenceParameters) -> floa
 
 
 def _grasp_with_room(template: Template, s: int, skeleton: np.ndarray, skeleton_frames: np.ndarray, k: int,
-                     params: ReferenceParameters) -> tuple[int, Pose4, int]:
+                     params: ReferenceParameters) -> tuple[int, Pose4, int] | None:
     """The nearest k' (within ``grasp_slide_m`` of arc, past p*_s, not past the end's
-    index) whose grasp p̂_k' has room for the open jaws, with that grasp; k's own grasp
-    when none has. p^L moves with p^G, so the object still goes where it is held."""
+    index) whose grasp p̂_k' has room for the open jaws, with that grasp and its skeleton
+    index; None when none has. p^L moves with p^G, so the object still goes where it is held."""
     end = end_index(template, params.end_margin_m)
     reach = np.abs(template.arclength - template.arclength[k]) <= params.grasp_slide_m + 1e-9
     candidates = [i for i in np.argsort(np.abs(np.arange(template.count) - k), kind="stable")
@@ -345,8 +345,7 @@ def _grasp_with_room(template: Template, s: int, skeleton: np.ndarray, skeleton_
         grasping, g = _grasp(template, skeleton, skeleton_frames, int(i), params)
         if _room(grasping, template, params) >= 0:
             return int(i), grasping, g
-    grasping, g = _grasp(template, skeleton, skeleton_frames, k, params)
-    return k, grasping, g
+    return None
 
 
 def fixing_from_held(refs: ReferencePoints, held: Pose4, template: Template, params: ReferenceParameters) -> ReferencePoints:
