@@ -106,6 +106,10 @@ class LEO:
         return self.material.youngs_modulus_pa * self.section.second_moment_m4
 
 
+WALL_THICKNESS_M = 0.005
+"""The box's walls when a scenario does not say: 5 mm, a corrugated cardboard box's."""
+
+
 @dataclass(frozen=True)
 class Box:
     """A cuboid container B(l_B, w_B, h_B); its frame {F_B} has the origin at the bottom centre."""

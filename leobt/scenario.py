@@ -18,7 +18,7 @@ import numpy as np
 import yaml
 
 from leobt.arms import Arm
-from leobt.catalog import LEO, MATERIALS, Box, Material, material_from_mapping, parse_box, parse_object
+from leobt.catalog import LEO, MATERIALS, WALL_THICKNESS_M, Box, Material, material_from_mapping, parse_box, parse_object
 from leobt.errors import LeobtError, SpecError, did_you_mean
 from leobt.geometry.pose import Pose4
 
@@ -105,7 +105,7 @@ class Scenario:
     seed: int = 0
     arm_model: str = "floating"  # "floating" (grippers only) or "ur3"
     object_model: str = "rod"  # "rod" (discrete elastic rod) or "softbody"
-    wall_thickness_m: float = 0.005
+    wall_thickness_m: float = WALL_THICKNESS_M
     table: TableSpec = TableSpec()
     camera: CameraSpec = CameraSpec()
     start: StartSpec = StartSpec()
@@ -257,7 +257,7 @@ def scenario_from_mapping(data: Any, where: str = "scenario") -> Scenario:
         seed=seed,
         arm_model=arms,
         object_model=model,
-        wall_thickness_m=_number(data, "wall_thickness_mm", where, 5.0) / 1e3,
+        wall_thickness_m=_number(data, "wall_thickness_mm", where, WALL_THICKNESS_M * 1e3) / 1e3,
         table=table,
         camera=camera,
         start=start,

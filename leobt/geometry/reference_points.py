@@ -83,6 +83,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from leobt.arms import Arm
+from leobt.catalog import WALL_THICKNESS_M
 from leobt.geometry.correspondence import cumulative_length, point_at_length_to_end
 from leobt.geometry.frames import frame_yaw, object_frames, template_frames
 from leobt.geometry.grasp_room import grasp_clear_of_walls, wall_room
@@ -109,7 +110,7 @@ class ReferenceParameters:
     jaw_spare_m: float = 0.010  # (opening − d_O)/2: the simulated grippers open to d_O + 20 mm
     finger_gap_m: float = 0.002  # a grasp slid across keeps the near finger this far beside the object
     grasp_clearance_m: float = 0.003  # the open fingers' least room from a wall at the grasp
-    wall_thickness_m: float = 0.005
+    wall_thickness_m: float = WALL_THICKNESS_M
     grasp_slide_m: float = 0.10  # how far along the object p^G (and p^L with it) may move to find room
     grippers_apart_m: float = 0.0  # least distance between the inset p^L and p^F: two gripper body radii
 

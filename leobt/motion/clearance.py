@@ -11,23 +11,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from leobt.catalog import Box
+from leobt.catalog import WALL_THICKNESS_M, Box
 from leobt.motion.errors import MotionError
 from leobt.motion.polyline import distance_to_polyline
 from leobt.motion.trajectory import Trajectory
 
-DEFAULT_WALL_THICKNESS_M = 0.005
 CHECK_RATE_HZ = 250.0
 """Rate at which a trajectory is sampled for a clearance check."""
 
 
-def wall_solids(box: Box, wall_thickness_m: float = DEFAULT_WALL_THICKNESS_M) -> tuple[np.ndarray, np.ndarray]:
+def wall_solids(box: Box, wall_thickness_m: float = WALL_THICKNESS_M) -> tuple[np.ndarray, np.ndarray]:
     """The four walls as axis-aligned boxes: lower corners (4, 3) and upper corners (4, 3)."""
     slabs = box.wall_slabs(wall_thickness_m)
     return np.array([lower for _, lower, _ in slabs]), np.array([upper for _, _, upper in slabs])
 
 
-def distance_to_walls(points: np.ndarray, box: Box, wall_thickness_m: float = DEFAULT_WALL_THICKNESS_M) -> np.ndarray:
+def distance_to_walls(points: np.ndarray, box: Box, wall_thickness_m: float = WALL_THICKNESS_M) -> np.ndarray:
     """For (n, 3) points, the distance to the nearest wall solid (0 inside a wall)."""
     lower, upper = wall_solids(box, wall_thickness_m)
     points = np.atleast_2d(points)[:, None, :]
@@ -64,7 +63,7 @@ def check_clearance(
     motion: Trajectory | np.ndarray,
     curve: np.ndarray,
     box: Box,
-    wall_thickness_m: float = DEFAULT_WALL_THICKNESS_M,
+    wall_thickness_m: float = WALL_THICKNESS_M,
 ) -> ClearanceReport:
     """The clearance of a trajectory (sampled at 250 Hz) or of (n, ≥3) positions from the
     curve (K, 3) — the object's skeleton or the template — and from the box walls."""

@@ -25,8 +25,8 @@ import math
 
 import numpy as np
 
-from leobt.catalog import Box
-from leobt.motion.clearance import DEFAULT_WALL_THICKNESS_M, check_clearance, distance_to_walls
+from leobt.catalog import WALL_THICKNESS_M, Box
+from leobt.motion.clearance import check_clearance, distance_to_walls
 from leobt.motion.errors import MotionError
 from leobt.motion.limits import MotionLimits
 from leobt.motion.planning import DEFAULT_MAX_DEVIATION_M, point_to_point, through_waypoints
@@ -49,7 +49,7 @@ def hover_follow_waypoints(
     yaw: float | np.ndarray,
     *,
     wall_clearance_m: float = DEFAULT_WALL_CLEARANCE_M,
-    wall_thickness_m: float = DEFAULT_WALL_THICKNESS_M,
+    wall_thickness_m: float = WALL_THICKNESS_M,
     tool_radius_m: float = 0.0,
     spacing_m: float = DEFAULT_SPACING_M,
     entry_index: int | None = None,
@@ -102,7 +102,7 @@ def hover_follow(
     max_deviation_m: float = DEFAULT_MAX_DEVIATION_M,
     workspace: Workspace | None = None,
     wall_clearance_m: float = DEFAULT_WALL_CLEARANCE_M,
-    wall_thickness_m: float = DEFAULT_WALL_THICKNESS_M,
+    wall_thickness_m: float = WALL_THICKNESS_M,
     tool_radius_m: float = 0.0,
     spacing_m: float = DEFAULT_SPACING_M,
     entry_index: int | None = None,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from leobt.catalog import WALL_THICKNESS_M
 from leobt.errors import SpecError, did_you_mean
 
 METHODS = ("auto", "polar", "graph")
@@ -50,7 +51,7 @@ class PerceptionConfig:
     ceiling_margin_ratio: float = 0.1
     climb_slope_deg: float = 60.0  # the object rises no steeper than this onto the rim or a pass
     # Box walls: removed from the known box pose, wall thickness plus a margin.
-    wall_thickness_m: float = 0.005
+    wall_thickness_m: float = WALL_THICKNESS_M
     wall_margin_m: float = 0.006
     rim_clearance_m: float = 0.008  # over a wall, points lower than h_B + this are the rim
     workspace_half_m: tuple[float, float] | None = None  # |x|, |y| limits of the view (None: all)

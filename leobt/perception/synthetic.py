@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from leobt.catalog import Box, CrossSection, Shape
+from leobt.catalog import WALL_THICKNESS_M, Box, CrossSection, Shape
 from leobt.geometry.correspondence import cumulative_length
 from leobt.perception.frame import DepthFrame
 
@@ -133,7 +133,7 @@ def s_centreline(length_m: float, amplitude_m: float, centre_xy: tuple[float, fl
     return resample(np.column_stack([xy, np.full(len(u), z_m)]))
 
 
-def drape_over_rim(path: np.ndarray, box: Box, width_m: float, ramp_m: float = 0.07, wall_m: float = 0.005) -> np.ndarray:
+def drape_over_rim(path: np.ndarray, box: Box, width_m: float, ramp_m: float = 0.07, wall_m: float = WALL_THICKNESS_M) -> np.ndarray:
     """Give a planar centre line (N, 2|3) the heights of a rod lying on the floor and table and
     passing over the box wall where it leaves the box: it rises to h_B + d/2 over the wall."""
     path = resample(np.column_stack([path[:, :2], np.zeros(len(path))]), 0.003)
@@ -296,7 +296,7 @@ def render(
     shape: tuple[int, int],
     rods: list[Rod],
     box: Box | None = None,
-    wall_m: float = 0.005,
+    wall_m: float = WALL_THICKNESS_M,
     table_z_m: float = 0.0,
     noise: L515Noise | None = L515Noise(),
     seed: int = 0,

@@ -46,10 +46,11 @@ def test_jaws_above_the_rim_have_room_however_near_the_wall():
 
 @pytest.mark.parametrize("theta", [0.0, math.pi])
 def test_a_grasp_near_a_wall_slides_across_the_rod_away_from_it_by_the_least_that_clears(theta):
-    grasp = rod_beside_wall(0.015, theta)  # 3 mm into the wall with the jaws centred
-    moved = grasp_clear_of_walls(grasp, BOX, WALL_T, D, SPARE, FINGER, JAW, clearance_m=0.003, finger_gap_m=0.002)
+    gap, clearance = 0.015, 0.003  # the centred jaws 3 mm into the wall
+    grasp = rod_beside_wall(gap, theta)
+    moved = grasp_clear_of_walls(grasp, BOX, WALL_T, D, SPARE, FINGER, JAW, clearance_m=clearance, finger_gap_m=0.002)
     assert moved.x == pytest.approx(grasp.x) and moved.z == grasp.z and moved.theta == grasp.theta
-    assert grasp.y - moved.y == pytest.approx(0.006, abs=0.0006)
+    assert grasp.y - moved.y == pytest.approx(SPARE + FINGER - gap + clearance, abs=0.0006)  # the 0.5 mm search step
     assert wall_room(moved, BOX, WALL_T, D, SPARE, FINGER, JAW) >= 0.003 - 1e-9
 
 
@@ -72,7 +73,7 @@ def test_the_reference_points_slide_a_first_grasp_off_the_wall_the_rod_lies_agai
     skeleton = np.column_stack([x, np.full(200, y), np.full(200, scf.width_m / 2)])
     params = ReferenceParameters()
     refs = reference_points(template, 0, skeleton, Arm.LEFT, params)
-    assert refs.grasping.y < y - 0.005
+    assert refs.grasping.y == pytest.approx(y - (params.jaw_spare_m - params.finger_gap_m), abs=1e-3)  # the most it may
     centred = Pose4(refs.grasping.x, y, refs.grasping.z, refs.grasping.theta)
     assert wall_room(centred, BOX, params.wall_thickness_m, scf.width_m, params.jaw_spare_m,
                      params.finger_thickness_m, params.jaw_length_m) < 0
