@@ -25,9 +25,21 @@ def plot_shape_difference(history: Sequence[dict], e_star_mm: float, path: str |
     ax.grid(alpha=0.3)
     ax.legend()
     ax.set_title(title, fontsize=10)
-    fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def top_view_size(template: Template, clouds: Sequence[np.ndarray], true_centreline: np.ndarray | None) -> tuple[float, float]:
+    """Inches for a top view 7.5 wide whose plot has the aspect of the box and everything drawn
+    around it (with room for the title, the axis labels and the colour bar below)."""
+    half = np.array([template.box.length_m, template.box.width_m]) / 2
+    points = [np.array([-half, half])] + [c[:, :2] for c in clouds]
+    if true_centreline is not None:
+        points.append(np.asarray(true_centreline)[:, :2])
+    xy = np.vstack(points)
+    span = xy.max(axis=0) - xy.min(axis=0)
+    plot_height = float(np.clip(6.0 * span[1] / span[0], 2.0, 6.5))
+    return 7.5, plot_height + 1.8
 
 
 def plot_final(
@@ -38,13 +50,15 @@ def plot_final(
     title: str,
     true_centreline: np.ndarray | None = None,
 ) -> None:
-    """Top view of the packed box: the observed cloud by height, the template drawn over it."""
-    fig, ax = plt.subplots(figsize=(7, 6.5))
+    """Top view of the packed box: the observed cloud by height, the template drawn over it.
+    The figure takes the shape of what it shows: a rod left lying far outside the box would
+    otherwise leave a thin strip of plot in a square of white."""
     clouds = [c for c in (inside_points, outside_points) if len(c)]
+    fig, ax = plt.subplots(figsize=top_view_size(template, clouds, true_centreline), layout="constrained")
     if clouds:
         cloud = np.vstack(clouds)
         shown = ax.scatter(cloud[:, 0] * 1e3, cloud[:, 1] * 1e3, c=cloud[:, 2] * 1e3, s=2, cmap="viridis", alpha=0.6)
-        fig.colorbar(shown, ax=ax, label="height of the observed points (mm)", shrink=0.6, location="bottom", pad=0.12)
+        fig.colorbar(shown, ax=ax, label="height of the observed points (mm)", shrink=0.6, location="bottom", pad=0.02)
     draw_box(ax, template.box)
     draw_template(ax, template, width=1.5)
     if true_centreline is not None:
@@ -54,6 +68,18 @@ def plot_final(
     ax.set_xlabel("x along i_B (mm)")
     ax.set_ylabel("y along j_B (mm)")
     ax.set_title(title, fontsize=10)
-    fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def top_view_size(template: Template, clouds: Sequence[np.ndarray], true_centreline: np.ndarray | None) -> tuple[float, float]:
+    """Inches for a top view 7.5 wide whose plot has the aspect of the box and everything drawn
+    around it (with room for the title, the axis labels and the colour bar below)."""
+    half = np.array([template.box.length_m, template.box.width_m]) / 2
+    points = [np.array([-half, half])] + [c[:, :2] for c in clouds]
+    if true_centreline is not None:
+        points.append(np.asarray(true_centreline)[:, :2])
+    xy = np.vstack(points)
+    span = xy.max(axis=0) - xy.min(axis=0)
+    plot_height = float(np.clip(6.0 * span[1] / span[0], 2.0, 6.5))
+    return 7.5, plot_height + 1.8
