@@ -77,13 +77,15 @@ def _progress(done: int, total: int, started: float, last: dict[str, Any]) -> No
 
 def run_matrix(
     objects: list[str], boxes: list[str], seeds: int, workers: int, out_dir: Path, tree: Path,
-    backend: str = "pybullet", max_sim_time_s: float = 600.0,
+    backend: str = "pybullet", max_sim_time_s: float = 600.0, first_seed: int = 0,
 ) -> dict[str, Any]:
-    """Run every fitting combination for ``seeds`` seeds; returns what bench.json holds."""
+    """Run every fitting combination for ``seeds`` seeds from ``first_seed`` on; returns what
+    bench.json holds. A run is deterministic per seed, so seeds no change was tuned on (say
+    10-19 after tuning on 0-9) measure a change without the selection of the ones it was tried on."""
     refused = [(o, b) for o in objects for b in boxes if not fits(o, b)]
     jobs = [
         Job(o, b, seed, tree, backend, out_dir / "runs" / f"{o}_{b}_seed{seed}", max_sim_time_s)
-        for o in objects for b in boxes if fits(o, b) for seed in range(seeds)
+        for o in objects for b in boxes if fits(o, b) for seed in range(first_seed, first_seed + seeds)
     ]
     reports: list[dict[str, Any]] = []
     started = time.perf_counter()
@@ -97,7 +99,7 @@ def run_matrix(
     rows = [summarise(o, b, [r for r in reports if _key(r) == (parse_object(o).name, parse_box(b).name)])
             for o in objects for b in boxes if fits(o, b)]
     return {
-        "backend": backend, "tree": str(tree), "seeds": seeds, "wall_time_s": round(time.perf_counter() - started, 1),
+        "backend": backend, "tree": str(tree), "seeds": seeds, "first_seed": first_seed, "wall_time_s": round(time.perf_counter() - started, 1),
         "rows": rows, "refused": [{"object": o, "box": b} for o, b in refused], "runs": reports,
     }
 
@@ -142,7 +144,9 @@ def _pm(pair: tuple[float | None, float | None]) -> str:
 
 def markdown(result: dict[str, Any], command: str) -> str:
     """The bench's tables beside the paper's, as Markdown."""
-    lines = [f"# Experiment matrix ({result['backend']}, {result['seeds']} seeds per combination)", "",
+    first = result.get("first_seed", 0)
+    seeds = f"{result['seeds']} seeds per combination" + (f", {first}-{first + result['seeds'] - 1}" if first else "")
+    lines = [f"# Experiment matrix ({result['backend']}, {seeds})", "",
              f"Made by `{command}` in {result['wall_time_s']:.0f} s.", "",
              "## Geometry estimates (% of ground truth, mean ± sd over the runs' first observation)", "",
              "| object | box | length % | paper length % | width % | paper width % |", "| --- | --- | --- | --- | --- | --- |"]

@@ -17,6 +17,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--objects", nargs="+", default=list(PAPER_OBJECTS), help="object specs (default: the paper's 13)")
     parser.add_argument("--boxes", nargs="+", default=list(PAPER_BOXES), help="box specs (default: the paper's 2)")
     parser.add_argument("--seeds", type=int, default=10, help="seeds per combination (default 10, as the paper's 10 trials)")
+    parser.add_argument("--first-seed", type=int, default=0, metavar="N",
+                        help="the first seed (default 0): seeds N .. N+SEEDS-1, e.g. seeds a change was not tuned on")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="parallel worker processes (default: cores)")
     parser.add_argument("--out", type=Path, default=Path("runs/bench"), help="output folder (default runs/bench)")
     parser.add_argument("--tree", type=Path, default=Path("trees/pack.yaml"), help="the tree (default trees/pack.yaml)")
@@ -31,12 +33,15 @@ def run(args: argparse.Namespace) -> int:
         parse_box(spec)
     if args.seeds < 1 or args.workers < 1:
         raise LeobtError("--seeds and --workers must be at least 1")
+    if args.first_seed < 0:
+        raise LeobtError(f"--first-seed must be 0 or more, got {args.first_seed}")
     if not args.tree.is_file():
         raise LeobtError(f"{args.tree}: no such tree file")
     result = run_matrix(args.objects, args.boxes, args.seeds, args.workers, args.out, args.tree,
-                        args.backend, args.max_sim_time)
+                        args.backend, args.max_sim_time, args.first_seed)
+    first = f" --first-seed {args.first_seed}" if args.first_seed else ""
     command = (
-        f"leobt bench --objects {' '.join(args.objects)} --boxes {' '.join(args.boxes)} --seeds {args.seeds} "
+        f"leobt bench --objects {' '.join(args.objects)} --boxes {' '.join(args.boxes)} --seeds {args.seeds}{first} "
         f"--workers {args.workers} --backend {args.backend} --tree {args.tree} --out {args.out}"
     )
     write_results(result, args.out, command)

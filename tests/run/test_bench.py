@@ -35,3 +35,16 @@ def test_matrix_runs_seeds_in_workers_refuses_over_capacity_and_writes_tables(tm
     assert "NL-600 in 270x207x80" in table
     assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["successes"] == 2
     assert all((tmp_path / "runs" / f"PEF-972_270x207x80_seed{seed}" / "report.json").is_file() for seed in (0, 1))
+
+
+def test_matrix_runs_the_seeds_from_the_first_one_asked_and_says_so(tmp_path, monkeypatch):
+    monkeypatch.setitem(registry.BUILTIN_BACKENDS, "scripted", f"{__name__}:scripted_cell")
+    monkeypatch.setitem(registry.BUILTIN_CAPABILITIES, "scripted", NO_TRUTH)
+    trees = Path(__file__).resolve().parents[2] / "trees"
+    result = run_matrix(["PEF-972"], ["270x207x80"], seeds=2, workers=1, out_dir=tmp_path,
+                        tree=trees / "pack.yaml", backend="scripted", max_sim_time_s=300, first_seed=10)
+    assert sorted(r["seed"] for r in result["runs"]) == [10, 11]
+    assert result["first_seed"] == 10
+    write_results(result, tmp_path, "leobt bench --objects PEF-972 --seeds 2 --first-seed 10")
+    assert "2 seeds per combination, 10-11" in (tmp_path / "bench.md").read_text()
+    assert (tmp_path / "runs" / "PEF-972_270x207x80_seed11" / "report.json").is_file()
