@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from leobt.bench.paper_tables import ACCURACY, SIMILARITY
+from leobt.bench.plot import plot_success
 from leobt.catalog import parse_box, parse_object
 from leobt.geometry.template import capacity_m
 from leobt.scenario import Scenario
@@ -180,3 +181,4 @@ def write_results(result: dict[str, Any], out_dir: Path, command: str) -> None:
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "bench.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
     (out_dir / "bench.md").write_text(markdown(result, command), encoding="utf-8")
+    plot_success(result, out_dir / "bench.png")

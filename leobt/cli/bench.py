@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
         f"--workers {args.workers} --backend {args.backend} --tree {args.tree} --out {args.out}"
     )
     write_results(result, args.out, command)
-    print(f"wrote {args.out / 'bench.md'} and {args.out / 'bench.json'}")
+    print(f"wrote {args.out / 'bench.md'}, {args.out / 'bench.json'} and {args.out / 'bench.png'} (packed runs per object and box)")
     rows = result["rows"]
     packed = sum(r["successes"] for r in rows)
     total = sum(r["runs"] for r in rows)

@@ -3,6 +3,7 @@
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from scripted_backend import ScriptedBackend
@@ -11,6 +12,7 @@ from test_session import NO_TRUTH
 
 from leobt.backends import registry
 from leobt.bench.matrix import run_matrix, write_results
+from leobt.bench.plot import success_grid
 
 
 def scripted_cell(scenario, gui=False):
@@ -35,6 +37,11 @@ def test_matrix_runs_seeds_in_workers_refuses_over_capacity_and_writes_tables(tm
     assert "NL-600 in 270x207x80" in table
     assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["successes"] == 2
     assert all((tmp_path / "runs" / f"PEF-972_270x207x80_seed{seed}" / "report.json").is_file() for seed in (0, 1))
+    assert (tmp_path / "bench.png").read_bytes()[:4] == b"\x89PNG"
+    objects, boxes, rate, runs = success_grid(result)
+    assert (objects, boxes) == (["PEF-972", "NL-600"], ["270x207x80"])
+    assert rate[0, 0] == 1.0 and runs[0, 0] == 2
+    assert np.isnan(rate[1, 0]) and runs[1, 0] == 0  # refused: no runs, no rate
 
 
 def test_matrix_runs_the_seeds_from_the_first_one_asked_and_says_so(tmp_path, monkeypatch):
@@ -48,3 +55,13 @@ def test_matrix_runs_the_seeds_from_the_first_one_asked_and_says_so(tmp_path, mo
     write_results(result, tmp_path, "leobt bench --objects PEF-972 --seeds 2 --first-seed 10")
     assert "2 seeds per combination, 10-11" in (tmp_path / "bench.md").read_text()
     assert (tmp_path / "runs" / "PEF-972_270x207x80_seed11" / "report.json").is_file()
+
+
+def test_the_success_grid_keeps_the_benchs_order_and_counts_each_combination():
+    result = {"rows": [{"object": "PUF-600", "box": "270x207x80", "runs": 3, "successes": 1},
+                       {"object": "PUF-600", "box": "314x232x80", "runs": 3, "successes": 3}],
+              "refused": [{"object": "NL-600", "box": "270x207x80"}], "backend": "mujoco", "seeds": 3}
+    objects, boxes, rate, runs = success_grid(result)
+    assert objects == ["PUF-600", "NL-600"] and boxes == ["270x207x80", "314x232x80"]
+    assert rate[0].tolist() == pytest.approx([1 / 3, 1.0]) and runs.tolist() == [[3, 3], [0, 0]]
+    assert np.isnan(rate[1]).all()  # NL-600 in 314x232x80 was neither run nor refused here
