@@ -25,21 +25,9 @@ def plot_shape_difference(history: Sequence[dict], e_star_mm: float, path: str |
     ax.grid(alpha=0.3)
     ax.legend()
     ax.set_title(title, fontsize=10)
+    fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
-
-
-def top_view_size(template: Template, clouds: Sequence[np.ndarray], true_centreline: np.ndarray | None) -> tuple[float, float]:
-    """Inches for a top view 7.5 wide whose plot has the aspect of the box and everything drawn
-    around it (with room for the title, the axis labels and the colour bar below)."""
-    half = np.array([template.box.length_m, template.box.width_m]) / 2
-    points = [np.array([-half, half])] + [c[:, :2] for c in clouds]
-    if true_centreline is not None:
-        points.append(np.asarray(true_centreline)[:, :2])
-    xy = np.vstack(points)
-    span = xy.max(axis=0) - xy.min(axis=0)
-    plot_height = float(np.clip(6.0 * span[1] / span[0], 2.0, 6.5))
-    return 7.5, plot_height + 1.8
 
 
 def plot_final(
