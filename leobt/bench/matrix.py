@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from leobt.bench.paper_tables import ACCURACY, SIMILARITY
-from leobt.bench.plot import plot_success
+from leobt.bench.plot import plot_success, seeds_label
 from leobt.catalog import parse_box, parse_object
 from leobt.geometry.template import capacity_m
 from leobt.scenario import Scenario
@@ -145,9 +145,7 @@ def _pm(pair: tuple[float | None, float | None]) -> str:
 
 def markdown(result: dict[str, Any], command: str) -> str:
     """The bench's tables beside the paper's, as Markdown."""
-    first = result.get("first_seed", 0)
-    seeds = f"{result['seeds']} seeds per combination" + (f", {first}-{first + result['seeds'] - 1}" if first else "")
-    lines = [f"# Experiment matrix ({result['backend']}, {seeds})", "",
+    lines = [f"# Experiment matrix ({result['backend']}, {seeds_label(result)})", "",
              f"Made by `{command}` in {result['wall_time_s']:.0f} s.", "",
              "## Geometry estimates (% of ground truth, mean ± sd over the runs' first observation)", "",
              "| object | box | length % | paper length % | width % | paper width % |", "| --- | --- | --- | --- | --- | --- |"]
