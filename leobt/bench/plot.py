@@ -17,34 +17,37 @@ def seeds_label(result: dict[str, Any]) -> str:
 
 
 def success_grid(result: dict[str, Any]) -> tuple[list[str], list[str], np.ndarray, np.ndarray]:
-    """Objects and boxes in the order the bench took them, the packed fraction of each
-    combination (NaN where it was refused, over capacity) and its number of runs (0 there)."""
+    """Objects and boxes in the order the bench took them, the packed runs of each combination
+    and its number of runs (0 where it was not run: refused, over capacity)."""
     rows, refused = result["rows"], result["refused"]
     objects = list(dict.fromkeys([r["object"] for r in rows] + [r["object"] for r in refused]))
     boxes = list(dict.fromkeys([r["box"] for r in rows] + [r["box"] for r in refused]))
-    rate = np.full((len(objects), len(boxes)), np.nan)
+    packed = np.zeros((len(objects), len(boxes)), dtype=int)
     runs = np.zeros((len(objects), len(boxes)), dtype=int)
     for row in rows:
         i, j = objects.index(row["object"]), boxes.index(row["box"])
-        runs[i, j] = row["runs"]
-        rate[i, j] = row["successes"] / row["runs"] if row["runs"] else np.nan
-    return objects, boxes, rate, runs
+        packed[i, j], runs[i, j] = row["successes"], row["runs"]
+    return objects, boxes, packed, runs
 
 
 def plot_success(result: dict[str, Any], path: str | Path) -> None:
     """A heat map of the packed fraction per object and box, each cell labelled k/n; refused
     combinations hatched grey. The paper packed every one of its objects on 10 of 10 trials."""
-    objects, boxes, rate, runs = success_grid(result)
+    objects, boxes, packed, runs = success_grid(result)
+    refused = {(r["object"], r["box"]) for r in result["refused"]}
+    rate = np.divide(packed, runs, out=np.full(packed.shape, np.nan), where=runs > 0)
     fig, ax = plt.subplots(figsize=(1.8 + 1.6 * len(boxes), 0.9 + 0.36 * len(objects)), layout="constrained")
     ax.set_facecolor("0.85")
     shown = ax.imshow(np.ma.masked_invalid(rate), cmap="RdYlGn", vmin=0.0, vmax=1.0, aspect="auto")
-    for i in range(len(objects)):
-        for j in range(len(boxes)):
+    for i, spec in enumerate(objects):
+        for j, box in enumerate(boxes):
             if runs[i, j]:
-                label = f"{round(rate[i, j] * runs[i, j])}/{runs[i, j]}"
-            else:
+                label = f"{packed[i, j]}/{runs[i, j]}"
+            elif (spec, box) in refused:
                 label = "refused"
                 ax.add_patch(plt.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, hatch="//", edgecolor="0.6", lw=0))
+            else:
+                label = "not run"
             ax.text(j, i, label, ha="center", va="center", fontsize=8)
     ax.set_xticks(range(len(boxes)), boxes, fontsize=8)
     ax.set_yticks(range(len(objects)), objects, fontsize=8)

@@ -3,7 +3,6 @@
 import json
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from scripted_backend import ScriptedBackend
@@ -12,7 +11,7 @@ from test_session import NO_TRUTH
 
 from leobt.backends import registry
 from leobt.bench.matrix import run_matrix, write_results
-from leobt.bench.plot import success_grid
+from leobt.bench.plot import plot_success, success_grid
 
 
 def scripted_cell(scenario, gui=False):
@@ -38,10 +37,9 @@ def test_matrix_runs_seeds_in_workers_refuses_over_capacity_and_writes_tables(tm
     assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["successes"] == 2
     assert all((tmp_path / "runs" / f"PEF-972_270x207x80_seed{seed}" / "report.json").is_file() for seed in (0, 1))
     assert (tmp_path / "bench.png").read_bytes()[:4] == b"\x89PNG"
-    objects, boxes, rate, runs = success_grid(result)
+    objects, boxes, packed, runs = success_grid(result)
     assert (objects, boxes) == (["PEF-972", "NL-600"], ["270x207x80"])
-    assert rate[0, 0] == 1.0 and runs[0, 0] == 2
-    assert np.isnan(rate[1, 0]) and runs[1, 0] == 0  # refused: no runs, no rate
+    assert packed.tolist() == [[2], [0]] and runs.tolist() == [[2], [0]]  # NL-600 refused: not run
 
 
 def test_matrix_runs_the_seeds_from_the_first_one_asked_and_says_so(tmp_path, monkeypatch):
@@ -57,11 +55,12 @@ def test_matrix_runs_the_seeds_from_the_first_one_asked_and_says_so(tmp_path, mo
     assert (tmp_path / "runs" / "PEF-972_270x207x80_seed11" / "report.json").is_file()
 
 
-def test_the_success_grid_keeps_the_benchs_order_and_counts_each_combination():
+def test_the_success_grid_keeps_the_benchs_order_and_counts_each_combination(tmp_path):
     result = {"rows": [{"object": "PUF-600", "box": "270x207x80", "runs": 3, "successes": 1},
                        {"object": "PUF-600", "box": "314x232x80", "runs": 3, "successes": 3}],
               "refused": [{"object": "NL-600", "box": "270x207x80"}], "backend": "mujoco", "seeds": 3}
-    objects, boxes, rate, runs = success_grid(result)
+    objects, boxes, packed, runs = success_grid(result)
     assert objects == ["PUF-600", "NL-600"] and boxes == ["270x207x80", "314x232x80"]
-    assert rate[0].tolist() == pytest.approx([1 / 3, 1.0]) and runs.tolist() == [[3, 3], [0, 0]]
-    assert np.isnan(rate[1]).all()  # NL-600 in 314x232x80 was neither run nor refused here
+    assert packed.tolist() == [[1, 3], [0, 0]] and runs.tolist() == [[3, 3], [0, 0]]
+    plot_success(result, tmp_path / "bench.png")  # one cell refused, one not run at all
+    assert (tmp_path / "bench.png").read_bytes()[:4] == b"\x89PNG"
