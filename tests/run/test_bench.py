@@ -12,6 +12,7 @@ from test_session import NO_TRUTH
 from leobt.backends import registry
 from leobt.bench.matrix import run_matrix, write_results
 from leobt.bench.plot import plot_success, success_grid
+from leobt.cli.main import main
 
 
 def scripted_cell(scenario, gui=False):
@@ -64,3 +65,9 @@ def test_the_success_grid_keeps_the_benchs_order_and_counts_each_combination(tmp
     assert packed.tolist() == [[1, 3], [0, 0]] and runs.tolist() == [[3, 3], [0, 0]]
     plot_success(result, tmp_path / "bench.png")  # one cell refused, one not run at all
     assert (tmp_path / "bench.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_a_negative_first_seed_is_refused_with_exit_2_before_anything_runs(tmp_path, capsys):
+    assert main(["bench", "--objects", "PUF-250", "--first-seed", "-1", "--out", str(tmp_path / "b")]) == 2
+    assert "--first-seed must be 0 or more, got -1" in capsys.readouterr().err
+    assert not (tmp_path / "b").exists()
