@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from leobt.bench.paper_tables import ACCURACY, SIMILARITY
-from leobt.bench.plot import plot_success, seeds_label
+from leobt.bench.plot import plot_success
 from leobt.catalog import parse_box, parse_object
 from leobt.geometry.template import capacity_m
 from leobt.scenario import Scenario
@@ -143,6 +143,12 @@ def _pm(pair: tuple[float | None, float | None]) -> str:
     return "—" if mean is None else f"{mean:.2f} ± {sd:.2f}"
 
 
+def seeds_label(result: dict[str, Any]) -> str:
+    """How many seeds per combination, and which when they do not start at 0."""
+    first, count = result.get("first_seed", 0), result["seeds"]
+    return f"{count} seeds per combination" + (f", {first}-{first + count - 1}" if first else "")
+
+
 def markdown(result: dict[str, Any], command: str) -> str:
     """The bench's tables beside the paper's, as Markdown."""
     lines = [f"# Experiment matrix ({result['backend']}, {seeds_label(result)})", "",
@@ -179,4 +185,4 @@ def write_results(result: dict[str, Any], out_dir: Path, command: str) -> None:
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "bench.json").write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
     (out_dir / "bench.md").write_text(markdown(result, command), encoding="utf-8")
-    plot_success(result, out_dir / "bench.png")
+    plot_success(result, out_dir / "bench.png", f"packed runs ({result['backend']}, {seeds_label(result)})")

@@ -10,12 +10,6 @@ import numpy as np
 from leobt.plots import plt
 
 
-def seeds_label(result: dict[str, Any]) -> str:
-    """How many seeds per combination, and which when they do not start at 0."""
-    first, count = result.get("first_seed", 0), result["seeds"]
-    return f"{count} seeds per combination" + (f", {first}-{first + count - 1}" if first else "")
-
-
 def success_grid(result: dict[str, Any]) -> tuple[list[str], list[str], np.ndarray, np.ndarray]:
     """Objects and boxes in the order the bench took them, the packed runs of each combination
     and its number of runs (0 where it was not run: refused, over capacity)."""
@@ -30,7 +24,7 @@ def success_grid(result: dict[str, Any]) -> tuple[list[str], list[str], np.ndarr
     return objects, boxes, packed, runs
 
 
-def plot_success(result: dict[str, Any], path: str | Path) -> None:
+def plot_success(result: dict[str, Any], path: str | Path, title: str) -> None:
     """A heat map of the packed fraction per object and box, each cell labelled k/n; refused
     combinations hatched grey. The paper packed every one of its objects on 10 of 10 trials."""
     objects, boxes, packed, runs = success_grid(result)
@@ -51,7 +45,7 @@ def plot_success(result: dict[str, Any], path: str | Path) -> None:
             ax.text(j, i, label, ha="center", va="center", fontsize=8)
     ax.set_xticks(range(len(boxes)), boxes, fontsize=8)
     ax.set_yticks(range(len(objects)), objects, fontsize=8)
-    ax.set_title(f"packed runs ({result['backend']}, {seeds_label(result)})", fontsize=9)
+    ax.set_title(title, fontsize=9)
     fig.colorbar(shown, ax=ax, label="packed fraction", shrink=0.8)
     fig.savefig(path, dpi=120)
     plt.close(fig)

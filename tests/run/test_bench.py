@@ -63,7 +63,7 @@ def test_the_success_grid_keeps_the_benchs_order_and_counts_each_combination(tmp
     objects, boxes, packed, runs = success_grid(result)
     assert objects == ["PUF-600", "NL-600"] and boxes == ["270x207x80", "314x232x80"]
     assert packed.tolist() == [[1, 3], [0, 0]] and runs.tolist() == [[3, 3], [0, 0]]
-    plot_success(result, tmp_path / "bench.png")  # one cell refused, one not run at all
+    plot_success(result, tmp_path / "bench.png", "packed runs")  # one cell refused, one not run at all
     assert (tmp_path / "bench.png").read_bytes()[:4] == b"\x89PNG"
 
 
