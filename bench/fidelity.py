@@ -12,11 +12,16 @@ Printed, for each engine and model:
   leobt.motion trajectories and the true centre line to find the grasp points; the share of
   the centre line that ended inside the box and any fault are printed too. The rod is folded
   by floating grippers and by grippers on UR3 arms. Target (rod, floating): >= 2.
+- the packed Spiral at rest: each of REST_OBJECTS laid exactly on its template in REST_BOX
+  and let go (leobt.backends.sim.template_rest), per contact model of the engine: after
+  REST_S, how far its centre line is from the template (mean, largest), how high it rose, how
+  far it left the box. The paper's packed rods lie on their templates; a rod that does not
+  rest there cannot be packed in that simulator.
 - milliseconds per camera frame (capture(): render, noise, dropout), median of CAMERA_FRAMES.
   Target: <= 50 ms at 640 x 480.
 
-Engines plug in through ENGINES: a name for the backend registry and, per object model, the
-function that runs the cantilever (MuJoCo adds its entry there).
+Engines plug in through ENGINES: a name for the backend registry, per object model the
+function that runs the cantilever, and the rod contact models to compare at rest.
 
 Run: ``python bench/fidelity.py [--engine NAME] [--model rod|softbody]``
 """
@@ -36,6 +41,7 @@ from leobt.arms import Arm
 from leobt.backends.base import Backend, CommandState
 from leobt.backends.registry import create_backend
 from leobt.backends.sim.elastica import elastica_droop_m, small_droop_m
+from leobt.backends.sim.template_rest import rest_on_template
 from leobt.catalog import LEO, parse_box, parse_object
 from leobt.geometry.pose import gripper_yaw
 from leobt.motion import through_waypoints
@@ -45,6 +51,9 @@ CANTILEVER_M = 0.6
 FOLD_OBJECT = "PEF-600"
 FOLD_BOX = "314x232x80"
 CAMERA_FRAMES = 10
+REST_OBJECTS = ("PEF-972", "PUF-972", "SCF-972")
+REST_BOX = "270x207x80"
+REST_S = 20.0
 ARM_BASE_Y_M = 0.10
 """The fold's arm bases on the box's +y side: a rod laid straight along −y, as the first
 carry lays it, reaches past the −x wall to where the default placement puts the left base."""
@@ -70,15 +79,19 @@ def _mujoco_cantilever(leo: LEO) -> float:
 
 @dataclass(frozen=True)
 class Engine:
-    """A backend name in the registry and, per object model, its cantilever droop function."""
+    """A backend name in the registry, per object model its cantilever droop function, and
+    its rod contact models by name (the engine options that select them)."""
 
     backend: str
     cantilever: dict[str, Callable[[LEO], float]]
+    contacts: dict[str, dict[str, object]]
 
 
 ENGINES: dict[str, Engine] = {
-    "pybullet": Engine("pybullet", {model: _pybullet_cantilever(model) for model in ("rod", "softbody")}),
-    "mujoco": Engine("mujoco", {"rod": _mujoco_cantilever}),
+    "pybullet": Engine("pybullet", {model: _pybullet_cantilever(model) for model in ("rod", "softbody")},
+                       {"capsules": {}}),
+    "mujoco": Engine("mujoco", {"rod": _mujoco_cantilever},
+                     {"box contact": {"rod_contact": "box"}, "round contact": {"rod_contact": "round"}}),
 }
 
 
@@ -265,6 +278,19 @@ def camera_ms(engine: Engine) -> float:
         backend.close()
 
 
+def print_rest(engine: Engine) -> None:
+    """The packed Spiral at rest, per contact model and object."""
+    box = parse_box(REST_BOX)
+    print(f"-- packed Spiral at rest: laid on the template in {REST_BOX}, after {REST_S:.0f} s (mm)")
+    print(f"   {'contact':<15}{'object':<9}{'mean':>7}{'max':>7}{'top':>7}{'outside':>9}")
+    for label, options in engine.contacts.items():
+        for name in REST_OBJECTS:
+            rest = rest_on_template(engine.backend, parse_object(name), box, REST_S, options)
+            fault = f"  stopped at {rest.simulated_s:.1f} s: {rest.fault}" if rest.fault else ""
+            print(f"   {label:<15}{name:<9}{rest.mean_m * 1e3:>7.1f}{rest.max_m * 1e3:>7.1f}{rest.top_m * 1e3:>7.1f}"
+                  f"{rest.outside_m * 1e3:>9.1f}{fault}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--engine", choices=sorted(ENGINES), action="append")
@@ -290,6 +316,7 @@ def main() -> None:
                 print(f"   fold {FOLD_OBJECT} into {FOLD_BOX}, {arms} arms: {report.simulated_s:.1f} s simulated "
                       f"in {report.wall_s:.1f} s, RTF {report.real_time_factor:.2f}, {report.inside_share:.0%} of "
                       f"the centre line in the box{'; ' + report.problem if report.problem else ''}")
+        print_rest(engine)
         camera = CameraSpec()
         print(f"-- camera: {camera_ms(engine):.1f} ms per {camera.width} x {camera.height} frame")
 

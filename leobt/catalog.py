@@ -13,6 +13,8 @@ import re
 from dataclasses import dataclass, replace
 from enum import Enum
 
+import numpy as np
+
 from leobt.errors import SpecError, did_you_mean
 
 
@@ -130,6 +132,14 @@ class Box:
     @property
     def name(self) -> str:
         return f"{_mm(self.length_m)}x{_mm(self.width_m)}x{_mm(self.height_m)}"
+
+    def outside_m(self, points: np.ndarray) -> float:
+        """How far the farthest of the points (n, 3), in {F_B}, lies outside the inner walls or
+        above the rim (0 if all are inside)."""
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        beyond = np.clip(np.abs(points[:, :2]) - [self.length_m / 2, self.width_m / 2], 0.0, None)
+        over_rim = np.clip(points[:, 2] - self.height_m, 0.0, None)
+        return float(max(np.linalg.norm(beyond, axis=1).max(initial=0.0), over_rim.max(initial=0.0)))
 
     def wall_slabs(self, thickness_m: float) -> tuple[tuple[str, tuple[float, float, float], tuple[float, float, float]], ...]:
         """The four walls as solids ``thickness_m`` thick outside the inner faces, from the

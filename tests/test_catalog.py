@@ -55,6 +55,15 @@ def test_box_specs():
             parse_box(bad)
 
 
+def test_how_far_points_lie_outside_a_box():
+    box = parse_box("270x207x80")
+    assert box.outside_m([[0.135, -0.1035, 0.08], [0.0, 0.0, 0.019]]) == 0.0  # on the inner faces and the rim
+    assert box.outside_m([[0.145, 0.0, 0.02], [0.0, -0.1085, 0.02]]) == pytest.approx(0.010)
+    assert box.outside_m([[0.138, 0.1075, 0.0]]) == pytest.approx(0.005)  # past a corner: the diagonal
+    assert box.outside_m([[0.0, 0.0, 0.095]]) == pytest.approx(0.015)  # above the rim
+    assert box.outside_m([]) == 0.0
+
+
 def test_custom_material_from_a_scenario_mapping():
     scenario = scenario_from_mapping(
         {

@@ -105,14 +105,6 @@ def _failure_reason(root: py_trees.behaviour.Behaviour) -> str:
     return f"{'/'.join(path)}: {node.feedback_message}" if node.feedback_message else "/".join(path)
 
 
-def _outside_box_m(points: np.ndarray, backend: Backend) -> float:
-    """How far the farthest centre-line point lies outside the box's inner walls (0 if inside)."""
-    half = np.array([backend.box.length_m / 2, backend.box.width_m / 2])
-    beyond = np.clip(np.abs(points[:, :2]) - half, 0.0, None)
-    over_rim = np.clip(points[:, 2] - backend.box.height_m, 0.0, None)
-    return float(max(np.linalg.norm(beyond, axis=1).max(), over_rim.max()))
-
-
 def _mm(value: float) -> float | None:
     return None if value is None or math.isnan(value) else round(value * 1e3, 3)
 
@@ -164,7 +156,7 @@ def collect_outcome(record: RunRecord, backend: Backend, root: py_trees.behaviou
     true_centreline = None
     if Capability.GROUND_TRUTH in backend.capabilities and fault is None:
         true_centreline = backend.true_centreline()
-        outside = _outside_box_m(true_centreline, backend)
+        outside = backend.box.outside_m(true_centreline)
         report["ground_truth"] = {"max_outside_box_mm": round(outside * 1e3, 2)}
         if template is not None:
             gaps = cKDTree(template.points).query(true_centreline)[0]

@@ -6,8 +6,10 @@ What the model holds, all in the box frame (table top z = 0):
 - the rod as an explicit chain: a free first segment, then one body per segment on a ball joint
   with stiffness k = E·I/ℓ and damping τ·k (MuJoCo 4 removed the composite cable). The chain is
   written straight, so the springs' rest shape is straight; the backend then sets the joints to
-  the scenario's start shape. Segments are capsules (boxes for a square section); the end
-  segments' caps end exactly at the object's ends, so the rod is not a radius longer there. Every body
+  the scenario's start shape. A round rod's segments are drawn as capsules (their end caps end
+  exactly at the object's ends, so the rod is not a radius longer there) and collide as boxes
+  of side d_O, in a group the camera does not render: the foam's flattened contacts (the
+  ``rod_contact`` option, ``round`` for the capsules); a square section is a box. Every body
   has an explicit ``<inertial>`` (ρ·A·ℓ), as capsule caps would otherwise add mass. Segments
   closer than their width along the chain do not collide with each other;
 - with ``arm_model: ur3``, the UR3 links as mocap capsules (leobt.backends.mujoco.ur3);
@@ -123,22 +125,37 @@ def camera_attributes(camera: CameraSpec) -> dict[str, str]:
     }
 
 
-def _rod_geom(body: ET.Element, rod: RodDiscretization, k: int, contact: dict[str, str]) -> None:
+ROD_RGBA = "0.9 0.55 0.2 1"
+HIDDEN_GROUP = "3"
+"""Geoms in group 3 collide but are not drawn: MuJoCo renders groups 0-2 unless told otherwise."""
+
+
+def _rod_geom(body: ET.Element, rod: RodDiscretization, k: int, contact: dict[str, str], rod_contact: str) -> None:
+    """Segment k's geoms: what it collides with (``rod_geom_k``) and, when a round rod collides
+    as a box, the capsule the camera sees (``rod_visual_k``, colliding with nothing)."""
     length, radius = rod.segment_length_m, rod.radius_m
-    common = {"name": f"rod_geom_{k}", "contype": str(ROD_TYPE), "conaffinity": str(ROD_AFFINITY),
-              "rgba": "0.9 0.55 0.2 1", **contact}
-    if rod.leo.section.shape is Shape.SQUARE:
-        _sub(body, "geom", type_="box", size=_f(length / 2, radius, radius), pos=_f(length / 2, 0, 0), **common)
-    elif k in (0, rod.segments - 1):
-        # The cap ends exactly at the object's end, as the guards and the PyBullet chain model it.
-        near, far = (radius, length) if k == 0 else (0.0, length - radius)
-        if far - near > 1e-6:
-            _sub(body, "geom", type_="capsule", fromto=_f(near, 0, 0, far, 0, 0), size=_f(radius), **common)
-        else:  # a segment shorter than the radius: its end is a ball
-            _sub(body, "geom", type_="sphere", pos=_f(radius if k == 0 else length - radius, 0, 0), size=_f(radius),
-                 **common)
+    collides = {"contype": str(ROD_TYPE), "conaffinity": str(ROD_AFFINITY), "rgba": ROD_RGBA, **contact}
+    square = rod.leo.section.shape is Shape.SQUARE
+    if square or rod_contact == "box":
+        hidden = {} if square else {"group": HIDDEN_GROUP}
+        _sub(body, "geom", name=f"rod_geom_{k}", type_="box", size=_f(length / 2, radius, radius),
+             pos=_f(length / 2, 0, 0), **collides, **hidden)
+        if not square:
+            _round_segment(body, rod, k, name=f"rod_visual_{k}", contype="0", conaffinity="0", rgba=ROD_RGBA)
     else:
-        _sub(body, "geom", type_="capsule", fromto=_f(0, 0, 0, length, 0, 0), size=_f(radius), **common)
+        _round_segment(body, rod, k, name=f"rod_geom_{k}", **collides)
+
+
+def _round_segment(body: ET.Element, rod: RodDiscretization, k: int, **attributes: str) -> None:
+    """A capsule along segment k; the end segments' caps end exactly at the object's ends, as
+    the guards and the PyBullet chain model them."""
+    length, radius = rod.segment_length_m, rod.radius_m
+    near, far = (radius if k == 0 else 0.0), (length - radius if k == rod.segments - 1 else length)
+    if far - near > 1e-6:
+        _sub(body, "geom", type_="capsule", fromto=_f(near, 0, 0, far, 0, 0), size=_f(radius), **attributes)
+    else:  # an end segment shorter than the radius: its end is a ball
+        _sub(body, "geom", type_="sphere", pos=_f(radius if k == 0 else length - radius, 0, 0), size=_f(radius),
+             **attributes)
 
 
 def self_contact_reach(rod: RodDiscretization) -> int:
@@ -168,7 +185,7 @@ def add_rod_chain(
                  damping=_f(options.damping_time_s * spring))
         _sub(body, "inertial", pos=_f(rod.segment_length_m / 2, 0, 0), mass=_f(rod.segment_mass_kg),
              diaginertia=_f(*inertia.diagonal))
-        _rod_geom(body, rod, k, contact)
+        _rod_geom(body, rod, k, contact, options.rod_contact)
         parent = body
 
 

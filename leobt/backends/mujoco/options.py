@@ -33,6 +33,13 @@ class MuJoCoOptions(ControlStepping):
     μ 0.8, a 5 N squeeze (gentle on foam) and 5 mm contact patches; a rod's own weight over a
     lever (PEF-400 held at 20 %: ~9 mN·m) does not turn it, its bending moments (E·I/R ≈ 1 N·m
     for PEF bent to R 0.1 m over a rim) do.
+
+    ``rod_contact`` is the shape a round rod's segments collide with (the camera always sees
+    them round): ``box``, a square of side d_O, stands for the foam flattening where it touches
+    its neighbours, the walls and the floor; ``round`` collides with the capsules themselves,
+    which touch at points and roll over one another. A PEF-972 laid on its Spiral in
+    270x207x80 springs out of the box within 0.5 s as capsules and rests for 10-15 s as boxes
+    (``bench/fidelity.py``, "packed Spiral at rest"; docs/mujoco.md, round 12).
     """
 
     dt: float = 1.0 / 300
@@ -49,6 +56,7 @@ class MuJoCoOptions(ControlStepping):
     gripper_stroke_s: float = 0.25
     solver_iterations: int = 50
     rgb: bool = False
+    rod_contact: str = "box"
 
     def __post_init__(self) -> None:
         for name in ("dt", "control_hz", "damping_time_s", "friction", "gripper_stroke_s"):
@@ -63,11 +71,16 @@ class MuJoCoOptions(ControlStepping):
             raise MuJoCoOptionError(
                 f"mujoco option 'integrator' is {self.integrator!r}; accepted: {', '.join(INTEGRATORS)}"
             )
+        if self.rod_contact not in ROD_CONTACTS:
+            raise MuJoCoOptionError(
+                f"mujoco option 'rod_contact' is {self.rod_contact!r}; accepted: {', '.join(ROD_CONTACTS)}"
+            )
         if self.segments < 2 or self.solver_iterations < 1:
             raise MuJoCoOptionError("mujoco options 'segments' must be >= 2 and 'solver_iterations' >= 1")
 
 
 INTEGRATORS = ("discrete", "implicitfast", "implicit", "Euler", "RK4")
+ROD_CONTACTS = ("box", "round")
 
 
 def options_from_mapping(data: dict[str, Any] | None, **overrides: Any) -> MuJoCoOptions:

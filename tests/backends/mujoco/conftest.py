@@ -9,7 +9,9 @@ from leobt.backends.mujoco.backend import MuJoCoBackend
 
 
 @pytest.fixture
-def backend():
-    sim = MuJoCoBackend(short_scenario())
+def backend(request):
+    """The short scene; a test parametrized indirectly with "round" collides the rod as capsules."""
+    contact = getattr(request, "param", "box")
+    sim = MuJoCoBackend(short_scenario(engine={"mujoco": {"rod_contact": contact}}))
     yield sim
     sim.close()

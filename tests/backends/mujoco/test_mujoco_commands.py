@@ -99,10 +99,13 @@ def test_a_pressing_gripper_holds_the_rod_while_the_other_releases_it(backend):
     assert rod_point(backend, 0.1)[2] == pytest.approx(pressed[2], abs=0.003)  # the released end lies on the table
 
 
+@pytest.mark.parametrize("backend", ["round"], indirect=True)
 def test_closing_a_pressing_gripper_again_does_not_take_hold_of_the_rod(backend):
     """The assistant's next movement starts with Close while it still presses: pushing on the
     flank of a rod held in place (here by the other gripper), its shut fingers have the centre
-    line in the open jaws' space, but they close on nothing and lift off without it."""
+    line in the open jaws' space, but they close on nothing and lift off without it. The rod
+    collides round here: shut fingers land on a box contact's flat top, with the centre line
+    below the jaws."""
     grasp(backend, Arm.RIGHT, 0.45)
     assert grip(backend, Arm.LEFT, True).state is CommandState.SUCCEEDED
     point = rod_point(backend, 0.65)

@@ -42,6 +42,17 @@ def test_the_chain_weighs_rho_a_l_and_its_springs_are_ei_over_l(backend):
     )
 
 
+def test_a_round_rod_collides_as_boxes_and_is_seen_as_capsules(backend):
+    model = backend.model
+    colliding = [model.geom(f"rod_geom_{k}") for k in range(backend.rod.segments)]
+    seen = [model.geom(f"rod_visual_{k}") for k in range(backend.rod.segments)]
+    assert all(g.type == mujoco.mjtGeom.mjGEOM_BOX and g.group == 3 and g.contype > 0 for g in colliding)
+    assert all(g.type == mujoco.mjtGeom.mjGEOM_CAPSULE and g.group == 0 and g.contype == 0 == g.conaffinity for g in seen)
+    round_rod = MuJoCoBackend(short_scenario(engine={"mujoco": {"rod_contact": "round"}}))
+    assert all(round_rod.model.geom(f"rod_geom_{k}").type == mujoco.mjtGeom.mjGEOM_CAPSULE for k in range(20))
+    round_rod.close()
+
+
 def test_the_rod_starts_on_the_table_where_the_scenario_puts_it(backend):
     nodes = backend.true_centreline()
     radius = backend.scenario.leo.width_m / 2
@@ -70,6 +81,14 @@ def test_depth_frames_back_project_onto_the_table_the_walls_and_the_rod():
     )
     assert rod_top.sum() > 100
     assert points[rod_top, 2] == pytest.approx(sim.scenario.leo.width_m, abs=1.5e-3)
+    # The camera sees the round rod, not the box it collides as: 15 mm off its axis the top is
+    # r·(1 − √(1 − 0.79²)) ≈ 7 mm lower (a box's would be level with the axis' top).
+    radius = sim.scenario.leo.width_m / 2
+    flank = (np.abs(points[:, 1] - (ROD_Y_M + 0.015)) < 0.001) & (
+        np.abs(points[:, 0] - (ROD_FIRST_END_X_M - 0.2)) < 0.15
+    )
+    assert flank.sum() > 50
+    assert np.median(points[flank, 2]) == pytest.approx(radius + math.sqrt(radius**2 - 0.015**2), abs=1.5e-3)
     wall_top = (np.abs(points[:, 0]) < 0.1) & (np.abs(points[:, 1] - (box.width_m / 2 + 0.0025)) < 0.001)
     assert wall_top.sum() > 50
     assert points[wall_top, 2] == pytest.approx(box.height_m, abs=1e-3)
