@@ -13,9 +13,9 @@ Printed, for each engine and model:
   the centre line that ended inside the box and any fault are printed too. The rod is folded
   by floating grippers and by grippers on UR3 arms. Target (rod, floating): >= 2.
 - the packed Spiral at rest: each of REST_OBJECTS laid exactly on its template in REST_BOX
-  and let go (leobt.backends.sim.template_rest), per contact model of the engine: after
-  REST_S, how far its centre line is from the template (mean, largest), how high it rose, how
-  far it left the box. The paper's packed rods lie on their templates; a rod that does not
+  and let go (leobt.backends.sim.template_rest), per contact model of the engine: at each of
+  REST_AT_S, how far its centre line is from the template (mean, largest), how high it rose,
+  how far it left the box. The paper's packed rods lie on their templates; a rod that does not
   rest there cannot be packed in that simulator.
 - milliseconds per camera frame (capture(): render, noise, dropout), median of CAMERA_FRAMES.
   Target: <= 50 ms at 640 x 480.
@@ -53,7 +53,7 @@ FOLD_BOX = "314x232x80"
 CAMERA_FRAMES = 10
 REST_OBJECTS = ("PEF-972", "PUF-972", "SCF-972")
 REST_BOX = "270x207x80"
-REST_S = 20.0
+REST_AT_S = (3.0, 10.0, 30.0)
 ARM_BASE_Y_M = 0.10
 """The fold's arm bases on the box's +y side: a rod laid straight along −y, as the first
 carry lays it, reaches past the −x wall to where the default placement puts the left base."""
@@ -279,16 +279,18 @@ def camera_ms(engine: Engine) -> float:
 
 
 def print_rest(engine: Engine) -> None:
-    """The packed Spiral at rest, per contact model and object."""
+    """The packed Spiral at rest, per contact model and object, at each of REST_AT_S."""
     box = parse_box(REST_BOX)
-    print(f"-- packed Spiral at rest: laid on the template in {REST_BOX}, after {REST_S:.0f} s (mm)")
-    print(f"   {'contact':<15}{'object':<9}{'mean':>7}{'max':>7}{'top':>7}{'outside':>9}")
+    print(f"-- packed Spiral at rest: laid on the template in {REST_BOX} and let go (mm)")
+    print(f"   {'contact':<15}{'object':<9}{'t s':>5}{'mean':>8}{'max':>8}{'z max':>8}{'outside':>9}")
     for label, options in engine.contacts.items():
         for name in REST_OBJECTS:
-            rest = rest_on_template(engine.backend, parse_object(name), box, REST_S, options)
-            fault = f"  stopped at {rest.simulated_s:.1f} s: {rest.fault}" if rest.fault else ""
-            print(f"   {label:<15}{name:<9}{rest.mean_m * 1e3:>7.1f}{rest.max_m * 1e3:>7.1f}{rest.top_m * 1e3:>7.1f}"
-                  f"{rest.outside_m * 1e3:>9.1f}{fault}")
+            for seconds, rest in zip(REST_AT_S, rest_on_template(engine.backend, parse_object(name), box, REST_AT_S, options)):
+                fault = f"  stopped at {rest.simulated_s:.1f} s: {rest.fault}" if rest.fault else ""
+                print(f"   {label:<15}{name:<9}{seconds:>5.0f}{rest.mean_m * 1e3:>8.1f}{rest.max_m * 1e3:>8.1f}"
+                      f"{rest.top_m * 1e3:>8.1f}{rest.outside_m * 1e3:>9.1f}{fault}")
+                if rest.fault:
+                    break
 
 
 def main() -> None:

@@ -8,6 +8,7 @@ measures how far it moves and whether it stays in the box (``bench/fidelity.py``
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,23 +44,30 @@ def template_scenario(leo: LEO, box: Box, engine: str, options: dict[str, object
     return Scenario(leo=leo, box=box, start=start, engine={engine: dict(options or {})})
 
 
-def rest_on_template(engine: str, leo: LEO, box: Box, seconds: float, options: dict[str, object] | None = None) -> TemplateRest:
-    """Lay the object on its template in ``engine``'s backend, step ``seconds`` (or to a fault),
-    and measure where its centre line went."""
+def rest_on_template(
+    engine: str, leo: LEO, box: Box, at_s: Sequence[float], options: dict[str, object] | None = None
+) -> list[TemplateRest]:
+    """Lay the object on its template in ``engine``'s backend and let it go; where its centre
+    line is at each of the times ``at_s`` (a fault ends the stepping: later times see the
+    state it stopped in)."""
     scenario = template_scenario(leo, box, engine, options)
+    template = cKDTree(spiral_template(box, leo).points)
     backend = create_backend(engine, scenario)
+    rests = []
     try:
-        end = backend.time() + seconds
-        while backend.time() < end and backend.fault() is None:
-            backend.step()
-        fault = backend.fault()
-        nodes = backend.true_centreline()
-        simulated = backend.time()
+        for seconds in sorted(at_s):
+            while backend.time() < seconds and backend.fault() is None:
+                backend.step()
+            rests.append(_measure(backend.true_centreline(), template, box, backend.time(), backend.fault()))
     finally:
         backend.close()
+    return rests
+
+
+def _measure(nodes: np.ndarray, template: cKDTree, box: Box, time_s: float, fault: object) -> TemplateRest:
     line = np.concatenate([np.linspace(a, b, SAMPLES_PER_SEGMENT, endpoint=False) for a, b in zip(nodes[:-1], nodes[1:])]
                           + [nodes[-1:]])
-    distance = cKDTree(spiral_template(box, leo).points).query(line)[0]
-    return TemplateRest(simulated_s=simulated, mean_m=float(distance.mean()), max_m=float(distance.max()),
+    distance = template.query(line)[0]
+    return TemplateRest(simulated_s=time_s, mean_m=float(distance.mean()), max_m=float(distance.max()),
                         top_m=float(line[:, 2].max()), outside_m=box.outside_m(line),
                         fault=str(fault) if fault is not None else "")
