@@ -13,7 +13,7 @@ import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +35,7 @@ class Job:
     backend: str
     out_dir: Path
     max_sim_time_s: float
+    cell: Scenario | None = None  # the scenario whose cell and engine options every run shares
 
 
 def _run_job(job: Job) -> dict[str, Any]:
@@ -43,7 +44,9 @@ def _run_job(job: Job) -> dict[str, Any]:
     from leobt.errors import LeobtError
     from leobt.run.session import RunOptions, run_packing
 
-    scenario = Scenario(leo=parse_object(job.object_spec), box=parse_box(job.box_spec), seed=job.seed)
+    leo, box = parse_object(job.object_spec), parse_box(job.box_spec)
+    cell = job.cell if job.cell is not None else Scenario(leo=leo, box=box)
+    scenario = replace(cell, leo=leo, box=box, seed=job.seed)
     options = RunOptions(tree=job.tree, scenario=scenario, backend=job.backend, out_dir=job.out_dir,
                          max_sim_time_s=job.max_sim_time_s, progress=False)
     try:
@@ -78,14 +81,16 @@ def _progress(done: int, total: int, started: float, last: dict[str, Any]) -> No
 
 def run_matrix(
     objects: list[str], boxes: list[str], seeds: int, workers: int, out_dir: Path, tree: Path,
-    backend: str = "pybullet", max_sim_time_s: float = 600.0, first_seed: int = 0,
+    backend: str = "pybullet", max_sim_time_s: float = 600.0, first_seed: int = 0, cell: Scenario | None = None,
 ) -> dict[str, Any]:
     """Run every fitting combination for ``seeds`` seeds from ``first_seed`` on; returns what
     bench.json holds. A run is deterministic per seed, so seeds no change was tuned on (say
-    10-19 after tuning on 0-9) measure a change without the selection of the ones it was tried on."""
+    10-19 after tuning on 0-9) measure a change without the selection of the ones it was tried on.
+    ``cell``: a scenario (arms, camera, engine options) each run takes, with its own object,
+    box and seed."""
     refused = [(o, b) for o in objects for b in boxes if not fits(o, b)]
     jobs = [
-        Job(o, b, seed, tree, backend, out_dir / "runs" / f"{o}_{b}_seed{seed}", max_sim_time_s)
+        Job(o, b, seed, tree, backend, out_dir / "runs" / f"{o}_{b}_seed{seed}", max_sim_time_s, cell)
         for o in objects for b in boxes if fits(o, b) for seed in range(first_seed, first_seed + seeds)
     ]
     reports: list[dict[str, Any]] = []

@@ -9,6 +9,7 @@ from pathlib import Path
 from leobt.bench.matrix import run_matrix, write_results
 from leobt.catalog import PAPER_BOXES, PAPER_OBJECTS, parse_box, parse_object
 from leobt.errors import LeobtError
+from leobt.scenario import load_scenario
 
 HELP = "run the paper's experiment matrix (objects x boxes x seeds) and write tables beside the paper's"
 
@@ -24,6 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tree", type=Path, default=Path("trees/pack.yaml"), help="the tree (default trees/pack.yaml)")
     parser.add_argument("--backend", default="pybullet", help="pybullet (default) or mujoco")
     parser.add_argument("--max-sim-time", type=float, default=600.0, metavar="S", help="per-run budget of simulated seconds")
+    parser.add_argument("--scenario", type=Path, metavar="FILE.yaml",
+                        help="a scenario file (docs/scenario.md) whose cell and engine options every run takes; "
+                             "each run's object, box and seed replace the file's")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -37,12 +41,14 @@ def run(args: argparse.Namespace) -> int:
         raise LeobtError(f"--first-seed must be 0 or more, got {args.first_seed}")
     if not args.tree.is_file():
         raise LeobtError(f"{args.tree}: no such tree file")
+    cell = load_scenario(args.scenario) if args.scenario is not None else None
     result = run_matrix(args.objects, args.boxes, args.seeds, args.workers, args.out, args.tree,
-                        args.backend, args.max_sim_time, args.first_seed)
+                        args.backend, args.max_sim_time, args.first_seed, cell)
     first = f" --first-seed {args.first_seed}" if args.first_seed else ""
+    scenario = f" --scenario {args.scenario}" if args.scenario is not None else ""
     command = (
         f"leobt bench --objects {' '.join(args.objects)} --boxes {' '.join(args.boxes)} --seeds {args.seeds}{first} "
-        f"--workers {args.workers} --backend {args.backend} --tree {args.tree} --out {args.out}"
+        f"--workers {args.workers} --backend {args.backend} --tree {args.tree}{scenario} --out {args.out}"
     )
     write_results(result, args.out, command)
     print(f"wrote {args.out / 'bench.md'}, {args.out / 'bench.json'} and {args.out / 'bench.png'} (packed runs per object and box)")

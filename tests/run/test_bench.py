@@ -71,3 +71,23 @@ def test_a_negative_first_seed_is_refused_with_exit_2_before_anything_runs(tmp_p
     assert main(["bench", "--objects", "PUF-250", "--first-seed", "-1", "--out", str(tmp_path / "b")]) == 2
     assert "--first-seed must be 0 or more, got -1" in capsys.readouterr().err
     assert not (tmp_path / "b").exists()
+
+
+def test_a_scenario_file_gives_every_run_its_cell_and_engine_options(tmp_path):
+    """Each run takes the file's engine options with its own object, box and seed: a bad MuJoCo
+    option in the file fails every run with its reason (and the bench still writes its tables)."""
+    cell = tmp_path / "cell.yaml"
+    cell.write_text("object: PEF-972\nbox: 270x207x80\nmujoco: {finger_contact: soft}\n")
+    out = tmp_path / "b"
+    assert main(["bench", "--objects", "PUF-250", "--boxes", "314x232x80", "--seeds", "1", "--workers", "1",
+                 "--backend", "mujoco", "--scenario", str(cell), "--out", str(out)]) == 0
+    (run,) = json.loads((out / "bench.json").read_text())["runs"]
+    assert (run["object"], run["box"], run["success"]) == ("PUF-250-30", "314x232x80", False)
+    assert "'finger_contact' is 'soft'; accepted: box, round" in run["reason"]
+    assert f"--scenario {cell}" in (out / "bench.md").read_text()
+
+
+def test_a_missing_scenario_file_is_refused_with_exit_2_before_anything_runs(tmp_path, capsys):
+    assert main(["bench", "--objects", "PUF-250", "--scenario", str(tmp_path / "none.yaml"), "--out", str(tmp_path / "b")]) == 2
+    assert "no such scenario file" in capsys.readouterr().err
+    assert not (tmp_path / "b").exists()

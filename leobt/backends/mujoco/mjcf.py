@@ -9,7 +9,8 @@ What the model holds, all in the box frame (table top z = 0):
   the scenario's start shape. A round rod's segments are drawn as capsules (their end caps end
   exactly at the object's ends, so the rod is not a radius longer there) and collide as boxes
   of side d_O, in a group the camera does not render: the foam's flattened contacts (the
-  ``rod_contact`` option, ``round`` for the capsules); a square section is a box. Every body
+  ``rod_contact`` option, ``round`` for the capsules; with ``finger_contact: round`` the
+  fingers meet the capsules instead of the boxes). A square section is a box. Every body
   has an explicit ``<inertial>`` (ρ·A·ℓ), as capsule caps would otherwise add mass. Segments
   closer than their width along the chain do not collide with each other;
 - with ``arm_model: ur3``, the UR3 links as mocap capsules (leobt.backends.mujoco.ur3);
@@ -59,7 +60,12 @@ PIXEL_PITCH = 1e-5
 
 OBSTACLE_TYPE, OBSTACLE_AFFINITY = 1, 2
 ROD_TYPE, ROD_AFFINITY = 2, 3
-"""Contact bits: the rod touches obstacles and itself; obstacles never touch each other."""
+FINGER_TYPE, FINGER_AFFINITY = 4, 8
+ROUND_TYPE, ROUND_AFFINITY = 8, 4
+"""Contact bits: the rod touches obstacles and itself, and obstacles never touch each other.
+The fingers are obstacles, unless ``finger_contact: round`` gives a rod colliding as boxes
+capsules that only the fingers touch (a finger beside a packed turn slides off its round top,
+where it stands on a box's flat one)."""
 
 
 OBSTACLE_GEOMS = ("table", "-x_wall", "+x_wall", "-y_wall", "+y_wall")
@@ -130,20 +136,30 @@ HIDDEN_GROUP = "3"
 """Geoms in group 3 collide but are not drawn: MuJoCo renders groups 0-2 unless told otherwise."""
 
 
-def _rod_geom(body: ET.Element, rod: RodDiscretization, k: int, contact: dict[str, str], rod_contact: str) -> None:
-    """Segment k's geoms: what it collides with (``rod_geom_k``) and, when a round rod collides
-    as a box, the capsule the camera sees (``rod_visual_k``, colliding with nothing)."""
+def _rod_geom(body: ET.Element, rod: RodDiscretization, k: int, contact: dict[str, str], options: MuJoCoOptions) -> None:
+    """Segment k's geoms: ``rod_geom_k``, what it collides with; and, when a round rod collides
+    as a box, ``rod_round_k``, its capsule, which the camera sees (and, with ``finger_contact:
+    round``, the only part of it the fingers touch)."""
     length, radius = rod.segment_length_m, rod.radius_m
-    collides = {"contype": str(ROD_TYPE), "conaffinity": str(ROD_AFFINITY), "rgba": ROD_RGBA, **contact}
-    square = rod.leo.section.shape is Shape.SQUARE
-    if square or rod_contact == "box":
-        hidden = {} if square else {"group": HIDDEN_GROUP}
+    both = {"contype": str(ROD_TYPE | ROUND_TYPE), "conaffinity": str(ROD_AFFINITY | ROUND_AFFINITY),
+            "rgba": ROD_RGBA, **contact}
+    if rod.leo.section.shape is Shape.SQUARE:
         _sub(body, "geom", name=f"rod_geom_{k}", type_="box", size=_f(length / 2, radius, radius),
-             pos=_f(length / 2, 0, 0), **collides, **hidden)
-        if not square:
-            _round_segment(body, rod, k, name=f"rod_visual_{k}", contype="0", conaffinity="0", rgba=ROD_RGBA)
+             pos=_f(length / 2, 0, 0), **both)
+    elif options.rod_contact == "box":
+        _sub(body, "geom", name=f"rod_geom_{k}", type_="box", size=_f(length / 2, radius, radius),
+             pos=_f(length / 2, 0, 0), group=HIDDEN_GROUP, contype=str(ROD_TYPE), conaffinity=str(ROD_AFFINITY),
+             rgba=ROD_RGBA, **contact)
+        fingers = fingers_touch_capsules(rod, options)
+        _round_segment(body, rod, k, name=f"rod_round_{k}", contype=str(ROUND_TYPE if fingers else 0),
+                       conaffinity=str(ROUND_AFFINITY if fingers else 0), rgba=ROD_RGBA, **contact)
     else:
-        _round_segment(body, rod, k, name=f"rod_geom_{k}", **collides)
+        _round_segment(body, rod, k, name=f"rod_geom_{k}", **both)
+
+
+def fingers_touch_capsules(rod: RodDiscretization, options: MuJoCoOptions) -> bool:
+    """Whether the fingers meet a round rod's capsules while all else meets its boxes."""
+    return rod.leo.section.shape is not Shape.SQUARE and options.rod_contact == "box" and options.finger_contact == "round"
 
 
 def _round_segment(body: ET.Element, rod: RodDiscretization, k: int, **attributes: str) -> None:
@@ -185,7 +201,7 @@ def add_rod_chain(
                  damping=_f(options.damping_time_s * spring))
         _sub(body, "inertial", pos=_f(rod.segment_length_m / 2, 0, 0), mass=_f(rod.segment_mass_kg),
              diaginertia=_f(*inertia.diagonal))
-        _rod_geom(body, rod, k, contact, options.rod_contact)
+        _rod_geom(body, rod, k, contact, options)
         parent = body
 
 
@@ -196,6 +212,7 @@ def _gripper(
     contact: dict[str, str],
     coupling_m: float,
     options: MuJoCoOptions,
+    round_fingers: bool,
 ) -> None:
     body = _sub(worldbody, "body", name=gripper_body(arm), gravcomp="1")
     for axis in DRIVE_AXES:
@@ -211,12 +228,12 @@ def _gripper(
     half_height = (geometry.reach_above_m + geometry.reach_below_m) / 2
     centre_z = (geometry.reach_above_m - geometry.reach_below_m) / 2
     colour = "0.2 0.3 0.8 1" if arm is Arm.LEFT else "0.8 0.2 0.2 1"
+    finger_type, finger_affinity = (FINGER_TYPE, FINGER_AFFINITY) if round_fingers else (OBSTACLE_TYPE, OBSTACLE_AFFINITY)
     for side in (-1, 1):
         y = side * (geometry.opening_m + geometry.finger_thickness_m) / 2
         _sub(body, "geom", name=finger_geom(arm, side), type_="box",
              size=_f(geometry.finger_length_m / 2, geometry.finger_thickness_m / 2, half_height),
-             pos=_f(0, y, centre_z), contype=str(OBSTACLE_TYPE), conaffinity=str(OBSTACLE_AFFINITY),
-             rgba=colour, **contact)
+             pos=_f(0, y, centre_z), contype=str(finger_type), conaffinity=str(finger_affinity), rgba=colour, **contact)
     palm_half_width = geometry.opening_m / 2 + geometry.finger_thickness_m
     _sub(body, "geom", name=f"{arm.value}_palm", type_="box",
          size=_f(geometry.finger_length_m / 2 + PALM_OVERHANG_M, palm_half_width, geometry.palm_height_m / 2),
@@ -235,7 +252,9 @@ def scene_xml(scenario: Scenario, options: MuJoCoOptions, rod: RodDiscretization
     _sub(root, "compiler", angle="radian", autolimits="true")
     option = _sub(root, "option", timestep=_f(options.dt), integrator=options.integrator,
                   gravity=_f(0, 0, -GRAVITY_M_S2), iterations=str(options.solver_iterations))
-    _sub(option, "flag", warmstart="enable")
+    # The fingers close by moving their geoms (geom_pos); a body's bounding-volume tree is built
+    # for them open, so the midphase would miss closed fingers on a rod body of two colliding geoms.
+    _sub(option, "flag", warmstart="enable", **({"midphase": "disable"} if fingers_touch_capsules(rod, options) else {}))
     _sub(root, "statistic", extent="1", center="0 0 0.5")
     visual = _sub(root, "visual")
     _sub(visual, "global", offwidth=str(scenario.camera.width), offheight=str(scenario.camera.height))
@@ -261,7 +280,8 @@ def scene_xml(scenario: Scenario, options: MuJoCoOptions, rod: RodDiscretization
     _sub(world, "camera", **camera_attributes(scenario.camera))
     add_rod_chain(world, rod, options, contact)
     for arm in Arm:
-        _gripper(world, arm, gripper, contact, ur3.COUPLING_M if scenario.arm_model == "ur3" else 0.0, options)
+        _gripper(world, arm, gripper, contact, ur3.COUPLING_M if scenario.arm_model == "ur3" else 0.0, options,
+                 fingers_touch_capsules(rod, options))
     if scenario.arm_model == "ur3":
         ur3.add_arm_bodies(world, scenario, gripper, obstacle)
     actuators = _sub(root, "actuator")

@@ -40,6 +40,10 @@ class MuJoCoOptions(ControlStepping):
     which touch at points and roll over one another. A PEF-972 laid on its Spiral in
     270x207x80 springs out of the box within 0.5 s as capsules and rests for 10-15 s as boxes
     (``bench/fidelity.py``, "packed Spiral at rest"; docs/mujoco.md, round 12).
+    ``finger_contact: round`` lets the fingers meet a box-contact rod's capsules instead of its
+    boxes: a finger beside a packed turn then slides off its round top where it stands on a
+    box's flat one (PEF-972 in 314x232x80 packs on 8 of 10 seeds, none with ``box``, but the
+    matrix as a whole packs one run fewer and SCF-600 and PEF-600 lose: round 12).
     """
 
     dt: float = 1.0 / 300
@@ -57,6 +61,7 @@ class MuJoCoOptions(ControlStepping):
     solver_iterations: int = 50
     rgb: bool = False
     rod_contact: str = "box"
+    finger_contact: str = "box"
 
     def __post_init__(self) -> None:
         for name in ("dt", "control_hz", "damping_time_s", "friction", "gripper_stroke_s"):
@@ -75,12 +80,17 @@ class MuJoCoOptions(ControlStepping):
             raise MuJoCoOptionError(
                 f"mujoco option 'rod_contact' is {self.rod_contact!r}; accepted: {', '.join(ROD_CONTACTS)}"
             )
+        if self.finger_contact not in FINGER_CONTACTS:
+            raise MuJoCoOptionError(
+                f"mujoco option 'finger_contact' is {self.finger_contact!r}; accepted: {', '.join(FINGER_CONTACTS)}"
+            )
         if self.segments < 2 or self.solver_iterations < 1:
             raise MuJoCoOptionError("mujoco options 'segments' must be >= 2 and 'solver_iterations' >= 1")
 
 
 INTEGRATORS = ("discrete", "implicitfast", "implicit", "Euler", "RK4")
 ROD_CONTACTS = ("box", "round")
+FINGER_CONTACTS = ("box", "round")
 
 
 def options_from_mapping(data: dict[str, Any] | None, **overrides: Any) -> MuJoCoOptions:

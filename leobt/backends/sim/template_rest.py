@@ -26,8 +26,8 @@ SAMPLES_PER_SEGMENT = 10
 @dataclass(frozen=True)
 class TemplateRest:
     """How a rod laid on its template ended after ``simulated_s``: its centre line's mean and
-    largest distance (m) from the template, the height of its highest point, how far it left
-    the box (past the inner walls or above the rim), and the fault that stopped it, if any."""
+    largest distance (m) from the template, its highest point (``top_m``), how far it left the
+    box (past the inner walls or above the rim), and the fault that stopped it, if any."""
 
     simulated_s: float
     mean_m: float

@@ -10,8 +10,7 @@ from leobt.backends.mujoco.backend import MuJoCoBackend
 
 @pytest.fixture
 def backend(request):
-    """The short scene; a test parametrized indirectly with "round" collides the rod as capsules."""
-    contact = getattr(request, "param", "box")
-    sim = MuJoCoBackend(short_scenario(engine={"mujoco": {"rod_contact": contact}}))
+    """The short scene; a test parametrized indirectly gives its mujoco options (a dict)."""
+    sim = MuJoCoBackend(short_scenario(engine={"mujoco": getattr(request, "param", {})}))
     yield sim
     sim.close()

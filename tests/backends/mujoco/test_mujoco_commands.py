@@ -99,7 +99,7 @@ def test_a_pressing_gripper_holds_the_rod_while_the_other_releases_it(backend):
     assert rod_point(backend, 0.1)[2] == pytest.approx(pressed[2], abs=0.003)  # the released end lies on the table
 
 
-@pytest.mark.parametrize("backend", ["round"], indirect=True)
+@pytest.mark.parametrize("backend", [{"rod_contact": "round"}], indirect=True)
 def test_closing_a_pressing_gripper_again_does_not_take_hold_of_the_rod(backend):
     """The assistant's next movement starts with Close while it still presses: pushing on the
     flank of a rod held in place (here by the other gripper), its shut fingers have the centre
@@ -119,6 +119,7 @@ def test_closing_a_pressing_gripper_again_does_not_take_hold_of_the_rod(backend)
     assert rod_point(backend, 0.65)[2] == pytest.approx(point[2], abs=0.003)
 
 
+@pytest.mark.parametrize("backend", [{}, {"finger_contact": "round"}], indirect=True, ids=["box", "round fingers"])
 def test_a_press_stops_on_the_rod_below_its_setpoint_and_the_setpoint_is_the_last_goal(backend):
     """commanded_pose is the drive's setpoint: sent below the rod's surface, the press stops on
     it (pose) while the setpoint (commanded_pose) is the Fix's goal, where the next plan starts."""

@@ -20,6 +20,7 @@ def test_defaults_and_overrides():
     ("mapping", "message"),
     [
         ({"rod_contact": "sphere"}, "'rod_contact' is 'sphere'; accepted: box, round"),
+        ({"finger_contact": "soft"}, "'finger_contact' is 'soft'; accepted: box, round"),
         ({"rod_contakt": "box"}, "unknown mujoco option 'rod_contakt' (did you mean 'rod_contact'?)"),
         ({"integrator": "verlet"}, "accepted: discrete"),
         ({"dt": -0.001}, "'dt' must be positive"),

@@ -42,15 +42,41 @@ def test_the_chain_weighs_rho_a_l_and_its_springs_are_ei_over_l(backend):
     )
 
 
+def _collide(model: mujoco.MjModel, a: str, b: str) -> bool:
+    """MuJoCo's contact filter: either geom's type bits meet the other's affinity bits."""
+    ga, gb = model.geom(a), model.geom(b)
+    return bool(ga.contype & gb.conaffinity) or bool(gb.contype & ga.conaffinity)
+
+
 def test_a_round_rod_collides_as_boxes_and_is_seen_as_capsules(backend):
     model = backend.model
-    colliding = [model.geom(f"rod_geom_{k}") for k in range(backend.rod.segments)]
-    seen = [model.geom(f"rod_visual_{k}") for k in range(backend.rod.segments)]
-    assert all(g.type == mujoco.mjtGeom.mjGEOM_BOX and g.group == 3 and g.contype > 0 for g in colliding)
-    assert all(g.type == mujoco.mjtGeom.mjGEOM_CAPSULE and g.group == 0 and g.contype == 0 == g.conaffinity for g in seen)
-    round_rod = MuJoCoBackend(short_scenario(engine={"mujoco": {"rod_contact": "round"}}))
-    assert all(round_rod.model.geom(f"rod_geom_{k}").type == mujoco.mjtGeom.mjGEOM_CAPSULE for k in range(20))
-    round_rod.close()
+    n = backend.rod.segments
+    boxes = [model.geom(f"rod_geom_{k}") for k in range(n)]
+    capsules = [model.geom(f"rod_round_{k}") for k in range(n)]
+    assert all(g.type == mujoco.mjtGeom.mjGEOM_BOX and g.group == 3 for g in boxes)  # group 3: not rendered
+    assert all(g.type == mujoco.mjtGeom.mjGEOM_CAPSULE and g.group == 0 for g in capsules)
+    for other in ("rod_geom_9", "-y_wall", "table", "left_palm", "left_finger_-y"):
+        assert _collide(model, "rod_geom_3", other) and not _collide(model, "rod_round_3", other)
+
+
+def test_with_finger_contact_round_the_fingers_meet_the_capsules_and_all_else_the_boxes():
+    sim = MuJoCoBackend(short_scenario(engine={"mujoco": {"finger_contact": "round"}}))
+    model = sim.model
+    assert not _collide(model, "rod_geom_3", "left_finger_-y") and _collide(model, "rod_round_3", "left_finger_-y")
+    assert _collide(model, "rod_geom_3", "rod_geom_9") and _collide(model, "rod_geom_3", "left_palm")
+    assert not any(_collide(model, "rod_round_3", other) for other in ("rod_geom_9", "rod_round_9", "-y_wall", "table"))
+    assert model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_MIDPHASE  # closed fingers move inside their body's tree
+    sim.close()
+
+
+def test_round_and_square_rods_collide_with_everything_as_one_geom():
+    for spec, contact, kind in (("PEF-400", "round", mujoco.mjtGeom.mjGEOM_CAPSULE), ("PUF-400", "box", mujoco.mjtGeom.mjGEOM_BOX)):
+        sim = MuJoCoBackend(short_scenario(spec, engine={"mujoco": {"rod_contact": contact, "finger_contact": "round"}}))
+        model = sim.model
+        assert model.geom("rod_geom_3").type == kind
+        for other in ("rod_geom_9", "+x_wall", "table", "left_palm", "left_finger_+y"):
+            assert _collide(model, "rod_geom_3", other)
+        sim.close()
 
 
 def test_the_rod_starts_on_the_table_where_the_scenario_puts_it(backend):
