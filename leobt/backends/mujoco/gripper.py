@@ -20,6 +20,12 @@ position, as a UR arm under position control does up to its safety system's defa
 of 150 N: x and y are driven at 200 rad/s (16 kN/m; 2/3 of the 300 Hz step's stability bound).
 With the vertical drive's 4 kN/m there, a bent PEF rod held at p^L pushed the gripper 10 mm
 aside, and the jaws, once open, sprang back onto it (PEF-972's third cycle in 270x207x80).
+The yaw θ is a UR wrist under position control too: its gearbox reflects the motor's inertia
+as an armature on the joint, and it gives way at the wrist's rated 12 N·m. With the bare
+gripper's inertia (5 N·m/rad) a PEF rod bent round the box end (E·I/R ≈ 1.5 N·m) turned the
+jaws 14° off p^L's tangent, and the tail left them aimed at the wrong side of the spiral
+(PEF-972's third cycle in 270x207x80: its tail went over a packed turn instead of along the
+inner straight); now the same moment turns them by under 1°.
 """
 
 from __future__ import annotations
@@ -40,7 +46,11 @@ CLOSED_GAP_M = 0.002
 GRIPPER_MASS_KG = 0.4
 GRIPPER_INERTIA_KGM2 = 5e-4
 DRIVE_FORCE_N = 60.0
-DRIVE_TORQUE_NM = 5.0
+YAW_TORQUE_NM = 12.0
+"""A UR3 wrist joint's rated torque."""
+YAW_ARMATURE_KGM2 = 0.01
+"""The wrist's reflected inertia about θ (a ~1e-6 kg·m² rotor through a ~100:1 gearbox), as
+MuJoCo's joint armature."""
 JAW_MASS_KG = 0.001
 JAW_INERTIA_KGM2 = 1e-7
 JAW_ARMATURE_KGM2 = 1e-6
@@ -112,4 +122,4 @@ class DriveGains:
 
 LINEAR_DRIVE = DriveGains.critically_damped(GRIPPER_MASS_KG, DRIVE_FORCE_N)
 HORIZONTAL_DRIVE = DriveGains.critically_damped(GRIPPER_MASS_KG, HORIZONTAL_FORCE_N, HORIZONTAL_FREQUENCY_RAD_S)
-YAW_DRIVE = DriveGains.critically_damped(GRIPPER_INERTIA_KGM2, DRIVE_TORQUE_NM)
+YAW_DRIVE = DriveGains.critically_damped(GRIPPER_INERTIA_KGM2 + YAW_ARMATURE_KGM2, YAW_TORQUE_NM)

@@ -45,6 +45,7 @@ from leobt.backends.mujoco.gripper import (
     HORIZONTAL_DRIVE,
     LINEAR_DRIVE,
     PALM_OVERHANG_M,
+    YAW_ARMATURE_KGM2,
     YAW_DRIVE,
     GripperGeometry,
 )
@@ -217,8 +218,9 @@ def _gripper(
     body = _sub(worldbody, "body", name=gripper_body(arm), gravcomp="1")
     for axis in DRIVE_AXES:
         direction = {"x": "1 0 0", "y": "0 1 0"}.get(axis, "0 0 1")
+        armature = {"armature": _f(YAW_ARMATURE_KGM2)} if axis == "yaw" else {}
         _sub(body, "joint", name=drive_joint(arm, axis), type_="hinge" if axis == "yaw" else "slide", axis=direction,
-             limited="false")
+             limited="false", **armature)
     _sub(body, "inertial", pos="0 0 0", mass=_f(GRIPPER_MASS_KG), diaginertia=_f(*[GRIPPER_INERTIA_KGM2] * 3))
     jaw = _sub(body, "body", name=jaw_body(arm), gravcomp="1")
     _sub(jaw, "joint", name=jaw_joint(arm), type_="hinge", axis="0 1 0", limited="false",

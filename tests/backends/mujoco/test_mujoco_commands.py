@@ -11,7 +11,7 @@ from mujoco_scenes import grip, move, rod_point, short_scenario, swing
 from leobt.arms import Arm
 from leobt.backends.base import CommandState
 from leobt.backends.mujoco.backend import MuJoCoBackend
-from leobt.backends.mujoco.gripper import HORIZONTAL_DRIVE, LINEAR_DRIVE
+from leobt.backends.mujoco.gripper import HORIZONTAL_DRIVE, LINEAR_DRIVE, YAW_DRIVE
 from leobt.backends.mujoco.mjcf import gripper_body
 from leobt.motion import MotionLimits, point_to_point
 
@@ -151,6 +151,29 @@ def test_sideways_the_drive_holds_like_a_position_controlled_arm_and_gives_way_d
         assert shifts[2] == pytest.approx(down, rel=0.1)
         assert sideways < 0.003 < 0.009 < down
         assert sim.commanded_pose(Arm.LEFT) == sim.scenario.arm_spec(Arm.LEFT).home  # it never moved the setpoint
+    finally:
+        sim.close()
+
+
+def test_the_wrist_holds_its_yaw_against_a_bent_rods_moment_and_gives_way_above_its_rating():
+    """1.5 N·m about z (a PEF rod bent to R 65 mm: E·I/R) turns the jaws by under 1°; 20 N·m,
+    above the UR3 wrist's rated 12 N·m, turns them on."""
+    sim = MuJoCoBackend(short_scenario())
+    try:
+        body = sim.model.body(gripper_body(Arm.LEFT)).id
+        turns = []
+        for moment in (1.5, 20.0):
+            start = sim.pose(Arm.LEFT).theta
+            for _ in range(round(0.3 / sim.control_period_s)):
+                sim.data.xfrc_applied[body, 5] = moment
+                sim.step()
+            turns.append(sim.pose(Arm.LEFT).theta - start)
+            sim.data.xfrc_applied[body, 5] = 0.0
+            for _ in range(round(1.0 / sim.control_period_s)):
+                sim.step()
+        assert turns[0] == pytest.approx(1.5 / YAW_DRIVE.kp, rel=0.2)
+        assert 0 < turns[0] < math.radians(1.0)
+        assert turns[1] > math.radians(30.0)
     finally:
         sim.close()
 
