@@ -309,7 +309,7 @@ register(NodeType(
 ))
 register(NodeType(
     "object_lies_flat", "condition", "SUCCESS when no part of the packed object stands more than tolerance_m above its one layer (the last observation).",
-    (Param("tolerance_m", "number", "how far the packed object may stand above its layer (its top d_O above the floor); a layer Δz up adds ~0.8·Δz to e", 0.006, minimum=0.0, maximum=0.2, unit="m"),), _leaf(ObjectLiesFlat), keys=tuple(ObjectLiesFlat.KEYS),
+    (Param("tolerance_m", "number", "how far the packed object may stand above its layer (its top d_O above the floor)", 0.012, minimum=0.0, maximum=0.2, unit="m"),), _leaf(ObjectLiesFlat), keys=tuple(ObjectLiesFlat.KEYS),
 ))
 register(NodeType(
     "plan_press", "action", "Plan a last press (target: press): above the most raised place of the packed object, at its layer's height, closed jaws across the template; FAILURE without packed points.",

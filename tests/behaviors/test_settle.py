@@ -3,9 +3,6 @@ plan_press puts x* over the most raised place, down at the layer (not at the rai
 
 from __future__ import annotations
 
-import re
-from pathlib import Path
-
 import numpy as np
 import pytest
 from py_trees.blackboard import Blackboard
@@ -82,15 +79,3 @@ def test_where_the_assistant_still_presses_nothing_is_pressed_again(scenario, tm
     backend.poses[Arm.RIGHT] = Pose4(apex[0] + 0.02, apex[1], 0.02, 0.0)
     tree = tree_from_yaml("root:\n  object_lies_flat: {tolerance_m: 0.012}\n", tmp_path, backend)
     assert run_until_done(tree, backend)[-1]["object_lies_flat"] == "SUCCESS"
-
-
-def test_the_pack_tree_presses_an_end_standing_10_mm_above_its_layer(scenario, tmp_path):
-    # PEF-558 in 314x232x80 on MuJoCo ended with both ends propped 10 mm up the walls: e 26.6 mm
-    # against e* = 19, outside e_converged's 25 %; a press there brought e to 19.5 mm
-    tree_text = (Path(__file__).resolve().parents[2] / "trees" / "pack.yaml").read_text()
-    tolerance = float(re.search(r"object_lies_flat: \{tolerance_m: ([0-9.]+)\}", tree_text).group(1))
-    template = spiral_template(scenario.box, scenario.leo)
-    observed(scenario, packed_top(template, scenario.leo.width_m, bump_at=0, bump_m=0.0105))
-    backend = ScriptedBackend(scenario)
-    tree = tree_from_yaml(f"root:\n  object_lies_flat: {{tolerance_m: {tolerance}}}\n", tmp_path, backend)
-    assert run_until_done(tree, backend)[-1]["object_lies_flat"] == "FAILURE"

@@ -42,8 +42,9 @@ class MuJoCoOptions(ControlStepping):
     (``bench/fidelity.py``, "packed Spiral at rest"; docs/mujoco.md, round 12).
     ``finger_contact: round`` lets the fingers meet a box-contact rod's capsules instead of its
     boxes: a finger beside a packed turn then slides off its round top where it stands on a
-    box's flat one (PEF-972 in 314x232x80 packs on 8 of 10 seeds, none with ``box``, but the
-    matrix as a whole packs one run fewer and SCF-600 and PEF-600 lose: round 12).
+    box's flat one (PEF-972 in 314x232x80 packs on 10 of 10 seeds, 5 with ``box``, but the
+    matrix as a whole packs 154 of 250 runs against 158, and PEF-600 and SCF-600 lose: rounds
+    12-13).
     """
 
     dt: float = 1.0 / 300
