@@ -151,7 +151,7 @@ def _rod_geom(body: ET.Element, rod: RodDiscretization, k: int, contact: dict[st
         _sub(body, "geom", name=f"rod_geom_{k}", type_="box", size=_f(length / 2, radius, radius),
              pos=_f(length / 2, 0, 0), group=HIDDEN_GROUP, contype=str(ROD_TYPE), conaffinity=str(ROD_AFFINITY),
              rgba=ROD_RGBA, **contact)
-        fingers = fingers_touch_capsules(rod, options)
+        fingers = options.finger_contact == "round"  # a round rod colliding as boxes: fingers_touch_capsules
         _round_segment(body, rod, k, name=f"rod_round_{k}", contype=str(ROUND_TYPE if fingers else 0),
                        conaffinity=str(ROUND_AFFINITY if fingers else 0), rgba=ROD_RGBA, **contact)
     else:
@@ -254,9 +254,10 @@ def scene_xml(scenario: Scenario, options: MuJoCoOptions, rod: RodDiscretization
     _sub(root, "compiler", angle="radian", autolimits="true")
     option = _sub(root, "option", timestep=_f(options.dt), integrator=options.integrator,
                   gravity=_f(0, 0, -GRAVITY_M_S2), iterations=str(options.solver_iterations))
+    round_fingers = fingers_touch_capsules(rod, options)
     # The fingers close by moving their geoms (geom_pos); a body's bounding-volume tree is built
     # for them open, so the midphase would miss closed fingers on a rod body of two colliding geoms.
-    _sub(option, "flag", warmstart="enable", **({"midphase": "disable"} if fingers_touch_capsules(rod, options) else {}))
+    _sub(option, "flag", warmstart="enable", **({"midphase": "disable"} if round_fingers else {}))
     _sub(root, "statistic", extent="1", center="0 0 0.5")
     visual = _sub(root, "visual")
     _sub(visual, "global", offwidth=str(scenario.camera.width), offheight=str(scenario.camera.height))
@@ -283,7 +284,7 @@ def scene_xml(scenario: Scenario, options: MuJoCoOptions, rod: RodDiscretization
     add_rod_chain(world, rod, options, contact)
     for arm in Arm:
         _gripper(world, arm, gripper, contact, ur3.COUPLING_M if scenario.arm_model == "ur3" else 0.0, options,
-                 fingers_touch_capsules(rod, options))
+                 round_fingers)
     if scenario.arm_model == "ur3":
         ur3.add_arm_bodies(world, scenario, gripper, obstacle)
     actuators = _sub(root, "actuator")

@@ -48,14 +48,16 @@ def rest_on_template(
     engine: str, leo: LEO, box: Box, at_s: Sequence[float], options: dict[str, object] | None = None
 ) -> list[TemplateRest]:
     """Lay the object on its template in ``engine``'s backend and let it go; where its centre
-    line is at each of the times ``at_s`` (a fault ends the stepping: later times see the
-    state it stopped in)."""
+    line is at each of the times ``at_s``, in their order (a fault ends the stepping: later
+    times see the state it stopped in)."""
+    if list(at_s) != sorted(at_s):
+        raise ValueError(f"the times to measure at must not decrease, got {list(at_s)}")
     scenario = template_scenario(leo, box, engine, options)
     template = cKDTree(spiral_template(box, leo).points)
     backend = create_backend(engine, scenario)
     rests = []
     try:
-        for seconds in sorted(at_s):
+        for seconds in at_s:
             while backend.time() < seconds and backend.fault() is None:
                 backend.step()
             rests.append(_measure(backend.true_centreline(), template, box, backend.time(), backend.fault()))

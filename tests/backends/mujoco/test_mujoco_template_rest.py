@@ -26,3 +26,8 @@ def test_pef_972_laid_on_its_spiral_rests_there_with_box_contacts():
     assert early.simulated_s == pytest.approx(0.5, abs=0.04) and rest.simulated_s == pytest.approx(3.0, abs=0.04)
     assert rest.mean_m < 0.015 and rest.max_m < 0.03  # the 20 chords of a 46-85 mm turn stand ~5 mm off it
     assert rest.outside_m < 0.005 and rest.top_m < 0.045
+
+
+def test_times_out_of_order_are_refused():
+    with pytest.raises(ValueError, match="must not decrease"):
+        rest_on_template("mujoco", parse_object("PEF-600"), parse_box("270x207x80"), [3.0, 0.5])
