@@ -70,6 +70,16 @@ class Material:
     """A foam or latex of the paper's properties table, with its catalog cross-section.
 
     ``poisson`` is not in the paper; 0.3 is assumed (only the soft-body model uses it).
+
+    ``relaxing_fraction`` f and ``relaxation_time_s`` τ are not in the paper either: the share
+    of the bending stiffness that relaxes while a bend is held, and how fast
+    (leobt.backends.sim.relaxation). The paper's E is the foam's at once and at small strain;
+    bent round a box's inner turn a PEF rod's surface is strained ~40 %, far past the few per
+    cent where a foam is linear, and there it creeps and yields. A linear-elastic PEF-972 laid
+    on its Spiral in 270x207x80 springs out of the box within 30 s, where the paper's packed
+    rod stays: f = 0.6 over τ = 10 s is the least (of 0.3, 0.45, 0.6) that keeps it in the box
+    for 60 s (docs/simulation.md, "Stress relaxation"). PUF, SCF and NL stay on their Spirals
+    linear-elastic, so nothing asks for it there and they keep f = 0.
     """
 
     code: str
@@ -78,6 +88,8 @@ class Material:
     youngs_modulus_pa: float
     section: CrossSection
     poisson: float = 0.3
+    relaxing_fraction: float = 0.0
+    relaxation_time_s: float = 10.0
 
 
 @dataclass(frozen=True)
@@ -164,7 +176,7 @@ MATERIALS: dict[str, Material] = {
         Material("NL", "natural latex", 67.23, 0.032e6, CrossSection(Shape.CIRCLE, 0.098)),
         Material("PUF", "polyurethane foam", 38.76, 0.185e6, CrossSection(Shape.SQUARE, 0.030)),
         Material("SCF", "silicone foam", 62.50, 0.325e6, CrossSection(Shape.RING, 0.034, 0.014)),
-        Material("PEF", "polyethylene foam", 16.17, 0.992e6, CrossSection(Shape.CIRCLE, 0.038)),
+        Material("PEF", "polyethylene foam", 16.17, 0.992e6, CrossSection(Shape.CIRCLE, 0.038), relaxing_fraction=0.6),
     )
 }
 
@@ -224,7 +236,7 @@ def parse_box(spec: str) -> Box:
 def material_from_mapping(code: str, data: dict, where: str) -> Material:
     """A custom material from a scenario file's ``materials:`` entry (values in the paper's units)."""
     required = {"density_kg_m3", "youngs_modulus_mpa", "section", "width_mm"}
-    allowed = required | {"inner_mm", "name", "poisson"}
+    allowed = required | {"inner_mm", "name", "poisson", "relaxing_fraction", "relaxation_time_s"}
     if not isinstance(data, dict):
         raise SpecError(f"{where}: material {code!r} must be a mapping of {', '.join(sorted(required))}")
     for key in data:
@@ -241,7 +253,8 @@ def material_from_mapping(code: str, data: dict, where: str) -> Material:
             f"accepted: {', '.join(s.value for s in Shape)}"
         ) from None
     numbers = {}
-    for key in ("density_kg_m3", "youngs_modulus_mpa", "width_mm", "inner_mm", "poisson"):
+    for key in ("density_kg_m3", "youngs_modulus_mpa", "width_mm", "inner_mm", "poisson", "relaxing_fraction",
+                "relaxation_time_s"):
         if key in data:
             value = data[key]
             if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
@@ -249,6 +262,8 @@ def material_from_mapping(code: str, data: dict, where: str) -> Material:
             numbers[key] = float(value)
     if numbers["density_kg_m3"] <= 0 or numbers["youngs_modulus_mpa"] <= 0:
         raise SpecError(f"{where}: material {code!r} needs a positive density and Young's modulus")
+    if not numbers.get("relaxing_fraction", 0.0) < 1.0 or numbers.get("relaxation_time_s", 10.0) <= 0:
+        raise SpecError(f"{where}: material {code!r} needs relaxing_fraction below 1 and a positive relaxation_time_s")
     section = CrossSection(shape, numbers["width_mm"] / 1e3, numbers.get("inner_mm", 0.0) / 1e3)
     return Material(
         code=code,
@@ -257,4 +272,6 @@ def material_from_mapping(code: str, data: dict, where: str) -> Material:
         youngs_modulus_pa=numbers["youngs_modulus_mpa"] * 1e6,
         section=section,
         poisson=numbers.get("poisson", 0.3),
+        relaxing_fraction=numbers.get("relaxing_fraction", 0.0),
+        relaxation_time_s=numbers.get("relaxation_time_s", 10.0),
     )

@@ -20,6 +20,8 @@ def test_paper_materials_match_the_properties_table():
         "NL": (Shape.CIRCLE, 0.098),
     }
     assert len(PAPER_OBJECTS) == 13
+    relaxing = {code: (m.relaxing_fraction, m.relaxation_time_s) for code, m in MATERIALS.items() if m.relaxing_fraction}
+    assert relaxing == {"PEF": (0.6, 10.0)}  # assumed, not in the table: docs/simulation.md, "Stress relaxation"
 
 
 def test_object_specs_with_and_without_width():
@@ -79,5 +81,19 @@ def test_custom_material_from_a_scenario_mapping():
             {"object": "EVA-700", "box": "300x220x90",
              "materials": {"EVA": {"density_kg_m3": 30, "youngs_modulus_mpa": 0.5, "section": "hexagon", "width_mm": 40}}}
         )
+    relaxing = scenario_from_mapping(
+        {"object": "EVA-700", "box": "300x220x90",
+         "materials": {"EVA": {"density_kg_m3": 30, "youngs_modulus_mpa": 0.5, "section": "square", "width_mm": 40,
+                               "relaxing_fraction": 0.3, "relaxation_time_s": 20}}}
+    )
+    assert (relaxing.leo.material.relaxing_fraction, relaxing.leo.material.relaxation_time_s) == (0.3, 20.0)
+    assert scenario.leo.material.relaxing_fraction == 0.0
+    for bad in ({"relaxing_fraction": 1.0}, {"relaxation_time_s": 0}):
+        with pytest.raises(LeobtError, match="relaxing_fraction below 1 and a positive relaxation_time_s"):
+            scenario_from_mapping(
+                {"object": "EVA-700", "box": "300x220x90",
+                 "materials": {"EVA": {"density_kg_m3": 30, "youngs_modulus_mpa": 0.5, "section": "square",
+                                       "width_mm": 40, **bad}}}
+            )
     with pytest.raises(ScenarioError, match="did you mean 'start'"):
         scenario_from_mapping({"object": "PEF-972", "box": "270x207x80", "strat": {}})

@@ -46,6 +46,7 @@ from leobt.backends.registry import BackendError
 from leobt.backends.sim import guards
 from leobt.backends.sim.jaws import enclosed_segments
 from leobt.backends.sim.rod import RodDiscretization
+from leobt.backends.sim.relaxation import RelaxingRests, StressRelaxation
 from leobt.backends.sim.start_check import START_TOLERANCE_M, START_TOLERANCE_RAD, start_offset
 from leobt.geometry.pose import Pose4
 from leobt.motion.limits import MotionLimits
@@ -116,6 +117,8 @@ class MuJoCoBackend:
         self.model = mujoco.MjModel.from_xml_string(self.mjcf)
         self.data = mujoco.MjData(self.model)
         self._chain = Chain(self.model, self.rod.segments, self.rod.segment_length_m)
+        relaxation = StressRelaxation.of_material(scenario.leo.material)
+        self._relaxing = RelaxingRests(relaxation, self.rod.segments - 1, 3) if relaxation.active else None
         self._chain.place(self.model, self.data, self.rod.nodes_from_centreline(scenario.start_centreline(200)))
         self._drive_qpos = {
             arm: np.array([self.model.joint(drive_joint(arm, axis)).qposadr[0] for axis in DRIVE_AXES]) for arm in Arm
@@ -257,6 +260,9 @@ class MuJoCoBackend:
             self._chain.apply_drag(self.model, self.data, self.options.linear_damping)
             mujoco.mj_step(self.model, self.data)
             self._physics_steps += 1
+        if self._relaxing is not None:
+            rests = self._relaxing.advance(self._chain.bends(self.data), self.control_period_s)
+            self._chain.set_spring_rests(self.model, rests)
         message = self._guard()
         if message:
             self._set_fault(message)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from leobt.backends.mujoco.mjcf import rod_body
 
@@ -47,6 +48,17 @@ class Chain:
         reference = data.subtree_com[model.body_rootid[bodies]]
         linear = data.cvel[bodies, 3:] + np.cross(angular, data.xipos[bodies] - reference)
         return linear, angular.copy()
+
+    def bends(self, data: mujoco.MjData) -> np.ndarray:
+        """(n−1, 3) each ball joint's rotation from its parent segment, as a rotation vector."""
+        quaternions = np.stack([data.qpos[a : a + 4] for a in self.qpos_addresses[1:]])
+        return Rotation.from_quat(quaternions[:, [1, 2, 3, 0]]).as_rotvec()
+
+    def set_spring_rests(self, model: mujoco.MjModel, bends: np.ndarray) -> None:
+        """Rest each ball joint's spring at the rotation vector of ``bends`` (n−1, 3)."""
+        quaternions = Rotation.from_rotvec(bends).as_quat()[:, [3, 0, 1, 2]]
+        for address, quaternion in zip(self.qpos_addresses[1:], quaternions):
+            model.qpos_spring[address : address + 4] = quaternion
 
     def apply_drag(self, model: mujoco.MjModel, data: mujoco.MjData, rate_per_s: float) -> None:
         """Air and internal friction as a drag force −c·m·v on every segment (PyBullet's linear damping)."""

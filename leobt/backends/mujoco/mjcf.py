@@ -5,7 +5,8 @@ What the model holds, all in the box frame (table top z = 0):
 - the table as a thick slab and the box's four walls, from the shared wall slabs;
 - the rod as an explicit chain: a free first segment, then one body per segment on a ball joint
   with stiffness k = E·I/ℓ and damping τ·k (MuJoCo 4 removed the composite cable). The chain is
-  written straight, so the springs' rest shape is straight; the backend then sets the joints to
+  written straight, so the springs' rest shape is straight (a relaxing material's rests then
+  creep with its bends: leobt.backends.sim.relaxation); the backend then sets the joints to
   the scenario's start shape. A round rod's segments are drawn as capsules (their end caps end
   exactly at the object's ends, so the rod is not a radius longer there) and collide as boxes
   of side d_O, in a group the camera does not render: the foam's flattened contacts (the

@@ -41,6 +41,7 @@ from leobt.backends.sim.depth_noise import noisy_depth
 from leobt.backends.sim.guards import mm_text
 from leobt.backends.sim.jaws import enclosed_segments
 from leobt.backends.sim.rod import RodDiscretization
+from leobt.backends.sim.relaxation import StressRelaxation
 from leobt.backends.sim.start_check import START_TOLERANCE_M, start_offset
 from leobt.backends.sim.ur3 import mount_facing
 from leobt.geometry.pose import Pose4
@@ -159,7 +160,8 @@ class PyBulletBackend:
             self.object = RodChain(c, self.rod, self.rod.nodes_from_centreline(start),
                                    linear_damping=self.options.linear_damping,
                                    angular_damping=self.rod.angular_damping(self.options.angular_damping),
-                                   friction=self.options.friction)
+                                   friction=self.options.friction,
+                                   relaxation=StressRelaxation.of_material(scenario.leo.material), dt=self.dt)
         self.camera = Camera(c, scenario.camera, scenario.table, self.table)
         self._last_render: Render | None = None
 

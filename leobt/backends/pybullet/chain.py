@@ -19,6 +19,7 @@ from scipy.spatial.transform import Rotation
 
 from leobt.backends.pybullet.gripper import Gripper, PinchHold
 from leobt.backends.sim.rod import RodDiscretization, centreline_from_segments
+from leobt.backends.sim.relaxation import RelaxingRests, StressRelaxation
 from leobt.catalog import Shape
 
 INTERMEDIATE_MASS_KG = 1e-5
@@ -57,7 +58,10 @@ class RodChain:
     """A discrete elastic rod in a PyBullet world: build it, apply its springs, read its state."""
 
     def __init__(self, client: int, rod: RodDiscretization, nodes: np.ndarray, *, linear_damping: float,
-                 angular_damping: float, friction: float, fixed_base: bool = False, color=(0.95, 0.75, 0.2, 1)) -> None:
+                 angular_damping: float, friction: float, fixed_base: bool = False, color=(0.95, 0.75, 0.2, 1),
+                 relaxation: StressRelaxation | None = None, dt: float = 0.0) -> None:
+        """``relaxation`` (with the physics step ``dt`` it is advanced by): the foam's stress
+        relaxation in bending; None or a zero fraction keeps the springs resting straight."""
         self.client = client
         self.rod = rod
         n, length = rod.segments, rod.segment_length_m
@@ -115,6 +119,9 @@ class RodChain:
         stiffness = rod.joint_stiffnesses(clamped_first=fixed_base)
         self.stiffness = np.repeat(stiffness, 2)
         self.damping = np.full(len(self.joints), rod.spring_damping_nms)
+        active = relaxation is not None and relaxation.active
+        self._relaxing = RelaxingRests(relaxation, n - 1, 2) if active else None
+        self._dt = dt
 
     def _segment_shapes(self, color, *, end: bool, first: bool = False) -> tuple[int, int]:
         """Collision and visual shapes of a segment in its link frame (which starts at the joint).
@@ -160,13 +167,19 @@ class RodChain:
         return PinchHold(self.client, gripper.body, self.body, self.segment_links[int(enclosed[0])])
 
     def apply_springs(self) -> None:
-        """Set this step's bending torques τ = −k·θ − c·ω on every joint."""
+        """Set this step's bending torques on every joint."""
+        p.setJointMotorControlArray(self.body, self.joints, p.TORQUE_CONTROL, forces=self.bending_torques().tolist(),
+                                    physicsClientId=self.client)
+
+    def bending_torques(self) -> np.ndarray:
+        """This step's τ = −k·(θ − θ_rest) − c·ω per joint (θ_rest = 0 unless the foam relaxes:
+        then the rest its Maxwell branch has crept to, advanced by one step)."""
         states = p.getJointStates(self.body, self.joints, physicsClientId=self.client)
         angle = np.fromiter((s[0] for s in states), float, len(states))
         rate = np.fromiter((s[1] for s in states), float, len(states))
-        torque = -self.stiffness * angle - self.damping * rate
-        p.setJointMotorControlArray(self.body, self.joints, p.TORQUE_CONTROL, forces=torque.tolist(),
-                                    physicsClientId=self.client)
+        if self._relaxing is not None:
+            angle = angle - self._relaxing.advance(angle.reshape(-1, 2), self._dt).reshape(-1)
+        return -self.stiffness * angle - self.damping * rate
 
     def segment_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Centres (n, 3), unit axes (n, 3), linear (n, 3) and angular (n, 3) velocities of the segments."""

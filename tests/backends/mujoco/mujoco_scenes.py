@@ -61,3 +61,13 @@ def swing(sim: MuJoCoBackend, arm: Arm, pivot_xy: np.ndarray, angle_rad: float) 
     waypoints = np.column_stack([xy, np.full(len(angles), start[2]), start[3] + angles])
     sim.start_motion(arm, through_waypoints(waypoints, sim.motion_limits, max_deviation_m=0.001))
     return wait(sim, arm)
+
+
+def off_clamped_line(sim: MuJoCoBackend, clamp: Arm) -> float:
+    """How far the rod's first end stands off the straight line of the segment ``clamp`` holds."""
+    held = sim._arms[clamp].held[0]
+    nodes = sim.true_centreline()
+    axis = (nodes[held + 1] - nodes[held])[:2]
+    axis /= np.linalg.norm(axis)
+    relative = (nodes[0] - nodes[held])[:2]
+    return abs(float(axis[0] * relative[1] - axis[1] * relative[0]))

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from mujoco_scenes import grip, move, rod_point, short_scenario, swing
+from mujoco_scenes import grip, move, off_clamped_line, rod_point, short_scenario, swing
 
 from leobt.arms import Arm
 from leobt.backends.base import CommandState
@@ -185,23 +185,13 @@ def test_the_bent_rod_springs_back_when_released(backend):
     clamp = backend.pose(Arm.LEFT).position
     grasp(backend, Arm.RIGHT, 0.05)
     assert swing(backend, Arm.RIGHT, clamp[:2], -0.35).state is CommandState.SUCCEEDED
-
-    def off_line() -> float:
-        """Distance of the rod's first end from the straight line of the clamped segment."""
-        held = backend._arms[Arm.LEFT].held[0]
-        nodes = backend.true_centreline()
-        axis = (nodes[held + 1] - nodes[held])[:2]
-        axis /= np.linalg.norm(axis)
-        relative = (nodes[0] - nodes[held])[:2]
-        return abs(float(axis[0] * relative[1] - axis[1] * relative[0]))
-
-    bent = off_line()
+    bent = off_clamped_line(backend, Arm.LEFT)
     assert bent > 0.03
     assert grip(backend, Arm.RIGHT, False).state is CommandState.SUCCEEDED
     assert move(backend, Arm.RIGHT, [*(backend.pose(Arm.RIGHT).position + [0.0, 0.0, 0.08]), 0.0]).state is CommandState.SUCCEEDED
     for _ in range(30):
         backend.step()
-    assert off_line() < 0.2 * bent
+    assert off_clamped_line(backend, Arm.LEFT) < 0.2 * bent
     assert backend.fault() is None
 
 

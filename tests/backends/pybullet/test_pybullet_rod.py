@@ -8,6 +8,7 @@ import pybullet as p
 
 from leobt.backends.pybullet.chain import RodChain
 from leobt.backends.sim.rod import RodDiscretization
+from leobt.backends.sim.relaxation import StressRelaxation
 from leobt.catalog import parse_object
 
 
@@ -65,3 +66,29 @@ def test_without_self_collision_it_would_fall_through():
     # The same scene with the segments' mutual collisions off: the check above can fail.
     height, radius = _settled_upper_leg_height(self_collision=False)
     assert abs(height - radius) < 0.004
+
+
+def test_a_relaxing_chain_held_bent_loses_the_relaxing_fraction_of_its_bending_torque():
+    """PEF's catalog relaxation on the PyBullet chain: the joints held at one bend (set, not
+    stepped), the spring torques fall by 1 − f·(1 − e^(−t/τ)) over t of steps."""
+    leo = parse_object("PEF-300")
+    rod = RodDiscretization(leo, segments=10)
+    relaxation = StressRelaxation.of_material(leo.material)
+    assert relaxation.active
+    client = p.connect(p.DIRECT)
+    try:
+        straight = np.column_stack([np.linspace(0.0, leo.length_m, 11), np.zeros(11), np.full(11, 0.1)])
+        dt = 1.0 / 480
+        chain = RodChain(client, rod, straight, linear_damping=10.0, angular_damping=0.001, friction=0.8,
+                         relaxation=relaxation, dt=dt)
+        bend = np.tile([0.05, -0.12], rod.segments - 1)
+        for joint, angle in zip(chain.joints, bend):
+            p.resetJointState(chain.body, joint, float(angle), 0.0, physicsClientId=client)
+        at_once = chain.bending_torques()
+        np.testing.assert_allclose(at_once, -chain.stiffness * bend * (1 - relaxation.fraction * (1 - np.exp(-dt / relaxation.time_s))))
+        held_s = 5.0
+        for _ in range(int(round(held_s / dt)) - 1):
+            torques = chain.bending_torques()
+        np.testing.assert_allclose(torques / (-chain.stiffness * bend), relaxation.relaxed_moment_ratio(held_s), rtol=1e-6)
+    finally:
+        p.disconnect(physicsClientId=client)
