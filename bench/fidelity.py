@@ -16,7 +16,8 @@ Printed, for each engine and model:
   and let go (leobt.backends.sim.template_rest), per contact model of the engine: at each of
   REST_AT_S, how far its centre line is from the template (mean, largest), how high it rose,
   how far it left the box. The paper's packed rods lie on their templates; a rod that does not
-  rest there cannot be packed in that simulator.
+  rest there cannot be packed in that simulator. A material that relaxes (PEF, its catalog
+  relaxing_fraction) is laid there linear-elastic too, the evidence for its relaxation.
 - milliseconds per camera frame (capture(): render, noise, dropout), median of CAMERA_FRAMES.
   Target: <= 50 ms at 640 x 480.
 
@@ -53,7 +54,7 @@ FOLD_BOX = "314x232x80"
 CAMERA_FRAMES = 10
 REST_OBJECTS = ("PEF-972", "PUF-972", "SCF-972")
 REST_BOX = "270x207x80"
-REST_AT_S = (3.0, 10.0, 30.0)
+REST_AT_S = (3.0, 10.0, 30.0, 60.0)
 ARM_BASE_Y_M = 0.10
 """The fold's arm bases on the box's +y side: a rod laid straight along −y, as the first
 carry lays it, reaches past the −x wall to where the default placement puts the left base."""
@@ -278,19 +279,30 @@ def camera_ms(engine: Engine) -> float:
         backend.close()
 
 
+def _rest_variants(name: str) -> list[tuple[str, LEO]]:
+    """The catalog object and, when its material relaxes, the same object linear-elastic."""
+    leo = parse_object(name)
+    if not leo.material.relaxing_fraction:
+        return [(name, leo)]
+    elastic = replace(leo, material=replace(leo.material, relaxing_fraction=0.0))
+    return [(f"{name} f={leo.material.relaxing_fraction:g}", leo), (f"{name} f=0", elastic)]
+
+
 def print_rest(engine: Engine) -> None:
-    """The packed Spiral at rest, per contact model and object, at each of REST_AT_S."""
+    """The packed Spiral at rest, per contact model and object (a relaxing material also
+    linear-elastic), at each of REST_AT_S."""
     box = parse_box(REST_BOX)
     print(f"-- packed Spiral at rest: laid on the template in {REST_BOX} and let go (mm)")
-    print(f"   {'contact':<15}{'object':<9}{'t s':>5}{'mean':>8}{'max':>8}{'z max':>8}{'outside':>9}")
+    print(f"   {'contact':<15}{'object':<15}{'t s':>5}{'mean':>8}{'max':>8}{'z max':>8}{'outside':>9}")
     for label, options in engine.contacts.items():
         for name in REST_OBJECTS:
-            for seconds, rest in zip(REST_AT_S, rest_on_template(engine.backend, parse_object(name), box, REST_AT_S, options)):
-                fault = f"  stopped at {rest.simulated_s:.1f} s: {rest.fault}" if rest.fault else ""
-                print(f"   {label:<15}{name:<9}{seconds:>5.0f}{rest.mean_m * 1e3:>8.1f}{rest.max_m * 1e3:>8.1f}"
-                      f"{rest.top_m * 1e3:>8.1f}{rest.outside_m * 1e3:>9.1f}{fault}")
-                if rest.fault:
-                    break
+            for variant, leo in _rest_variants(name):
+                for seconds, rest in zip(REST_AT_S, rest_on_template(engine.backend, leo, box, REST_AT_S, options)):
+                    fault = f"  stopped at {rest.simulated_s:.1f} s: {rest.fault}" if rest.fault else ""
+                    print(f"   {label:<15}{variant:<15}{seconds:>5.0f}{rest.mean_m * 1e3:>8.1f}{rest.max_m * 1e3:>8.1f}"
+                          f"{rest.top_m * 1e3:>8.1f}{rest.outside_m * 1e3:>9.1f}{fault}")
+                    if rest.fault:
+                        break
 
 
 def main() -> None:

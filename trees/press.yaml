@@ -4,7 +4,8 @@ doc: >
   release, goes over the box to the most raised place and pushes it down to the layer with
   closed jaws (the paper's Fix, at a point plan_press chooses from the last observation), and
   stays there while the assistant r̄ lets go of its own press and resets (what r̄ held cannot
-  spring up past the press), then leaves to z(t0).
+  spring up past the press), holds on for one relaxation time of a foam that relaxes (let go
+  at once, PEF-830's pressed turn in 270x207x80 sprang back 17 mm up), then leaves to z(t0).
 root:
   sequence:
     name: press
@@ -15,4 +16,5 @@ root:
       - movement: {arm: active, gripper: close, primitive: fix, target: press, delta_f_m: -0.006}
       - movement: {arm: assistant, gripper: keep, primitive: leave}
       - movement: {arm: assistant, gripper: open, primitive: reset}
+      - hold_for_set: {time_constants: 1}
       - movement: {arm: active, gripper: keep, primitive: leave}

@@ -56,3 +56,17 @@ class EConverged(Leaf):
         if abs(e - e_star) <= self.tolerance * e_star:
             return self.succeed(f"converged: {verdict}")
         return self.fail(f"not converged: {verdict}")
+
+
+class PlacesObjectEnd(Leaf):
+    """SUCCESS when this cycle's p^L is the object's end (/refs.is_end): the last cycle."""
+
+    KEYS: ClassVar[Mapping[str, Access]] = {"/refs": Access.READ}
+
+    def update(self) -> Status:
+        refs = self.read_optional("/refs")
+        if refs is None:
+            return self.fail("no reference points planned yet")
+        if refs.is_end:
+            return self.succeed(f"this cycle places the object's end at p*_{refs.k + 1}")
+        return self.fail(f"p^L = p*_{refs.k + 1} is not the object's end")

@@ -37,6 +37,7 @@ class PlanReferences(Leaf):
         jaw_length_m: float,
         fixing_reach_m: float,
         jaw_spare_m: float,
+        clear_packed_turns: bool,
         remap: Mapping[str, str] | None = None,
     ) -> None:
         super().__init__(name=name, remap=remap)
@@ -44,7 +45,7 @@ class PlanReferences(Leaf):
             delta_l_m=placing_offset_m, delta_f_m=fixing_distance_m, min_advance_m=min_advance_m,
             wall_clearance_m=wall_clearance_m, end_margin_m=end_margin_m,
             finger_thickness_m=finger_thickness_m, jaw_length_m=jaw_length_m,
-            fixing_reach_m=fixing_reach_m, jaw_spare_m=jaw_spare_m,
+            fixing_reach_m=fixing_reach_m, jaw_spare_m=jaw_spare_m, clear_packed_turns=clear_packed_turns,
         )
 
     def room_for_both(self) -> ReferenceParameters:

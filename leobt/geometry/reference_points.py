@@ -113,6 +113,7 @@ class ReferenceParameters:
     wall_thickness_m: float = WALL_THICKNESS_M
     grasp_slide_m: float = 0.10  # how far along the object p^G (and p^L with it) may move to find room
     grippers_apart_m: float = 0.0  # least distance between the inset p^L and p^F: two gripper body radii
+    clear_packed_turns: bool = False  # a relaxing object's p^L moved off a packed turn beside it (clear_of_packed_turns)
 
 
 @dataclass(frozen=True)
@@ -236,6 +237,31 @@ def inset_from_walls(
     return inset
 
 
+def clear_of_packed_turns(template: Template, k: int, theta: float, params: ReferenceParameters) -> np.ndarray:
+    """p*_k moved across the template, by up to a finger's thickness and ``finger_gap_m``, so
+    the placing jaws' outer finger clears an earlier turn packed beside it. The Spiral's turns
+    touch (d_O apart); a finger 8 mm thick outside the held rod otherwise stands on the
+    neighbour's top and the rod is let go 35 mm above the floor (PEF-972's third cycle in
+    270x207x80). Between two packed turns there is nothing to gain, and p*_k stays."""
+    point = np.array(template.points[k], dtype=float)
+    tangent = np.array([np.cos(theta), np.sin(theta)])
+    across = np.array([-tangent[1], tangent[0]])
+    width = template.leo.width_m
+    offsets = template.points[:k, :2] - point[:2]
+    beside = (np.abs(offsets @ tangent) <= params.jaw_length_m / 2 + width / 2) & (
+        template.arclength[k] - template.arclength[:k] > 2 * width
+    )
+    lateral = offsets[beside] @ across
+    push = np.minimum(width + params.finger_thickness_m + params.finger_gap_m - np.abs(lateral),
+                      params.finger_thickness_m + params.finger_gap_m)
+    from_left = float(np.max(push[lateral > 0], initial=0.0))
+    from_right = float(np.max(push[lateral < 0], initial=0.0))
+    if from_left > 0 and from_right > 0:
+        return point
+    point[:2] += across * (from_right - from_left)
+    return point
+
+
 def reference_points(
     template: Template,
     s: int,
@@ -262,8 +288,12 @@ def reference_points(
     f = fixing_index(template, s, k, active, params)
     frames = template_frames(template.points)
     placing_yaw = _yaw_at(frames, k)
-    p_l = inset_from_walls(template.points[k], placing_yaw, template, params)
-    f, p_f, fixing_yaw = _fixing_pose(template, frames, k, f, p_l, placing_yaw, params)
+    is_end = k == end_index(template, params.end_margin_m)
+    target = template.points[k]
+    if params.clear_packed_turns and template.leo.material.relaxing_fraction > 0:
+        target = clear_of_packed_turns(template, k, placing_yaw, params)
+    p_l = inset_from_walls(target, placing_yaw, template, params)
+    f, p_f, fixing_yaw = _fixing_pose(template, frames, k, f, p_l, placing_yaw, params, target[:2] - template.points[k, :2])
     return ReferencePoints(
         k=k,
         f=f,
@@ -271,22 +301,24 @@ def reference_points(
         grasping=grasping,
         fixing=Pose4(p_f[0], p_f[1], p_f[2], fixing_yaw),
         active=active,
-        is_end=k == end_index(template, params.end_margin_m),
+        is_end=is_end,
         grasp_heading=frame_yaw(skeleton_frames[min(g, len(skeleton_frames) - 1)]),
     )
 
 
 def _fixing_pose(template: Template, frames: np.ndarray, k: int, f: int, p_l: np.ndarray, placing_yaw: float,
-                 params: ReferenceParameters) -> tuple[int, np.ndarray, float]:
+                 params: ReferenceParameters, placing_shift: np.ndarray) -> tuple[int, np.ndarray, float]:
     """p^F's index, point and yaw: the template point p*_f behind p^L, or δ_f along p^L's
     tangent ahead of it, inset from the walls. When the inset poses of the two grippers stand
     closer than ``grippers_apart_m`` (NL-600's end at p*_142 was inset 26 mm from its template
     point, and the assistant's palm, 145 mm from it, met the active arm's: 2·82 mm needed),
     p^F moves on: ahead of p^L further along the tangent, behind it to the template point
-    nearest to p*_f (in index) that stands far enough; p*_f itself when none does."""
+    nearest to p*_f (in index) that stands far enough; p*_f itself when none does. Ahead of
+    p^L, p^F moves with p^L's ``placing_shift`` off packed turns (the object leaves the jaws)."""
     def pose_at(index: int, distance: float) -> tuple[np.ndarray, float]:
         if index > k:  # ahead of p^L the object is not laid yet: it leaves the jaws straight
             point, yaw = straight_ahead(template, frames, k, distance), placing_yaw
+            point[:2] += placing_shift
         else:
             point, yaw = template.points[index], _yaw_at(frames, index)
         yaw = gripper_yaw_across(yaw)

@@ -11,9 +11,10 @@ from py_trees.behaviour import Behaviour
 from py_trees.common import ParallelPolicy
 
 from leobt.backends.base import Capability
-from leobt.behaviors.conditions import EConverged, NothingOutsideBox
+from leobt.behaviors.conditions import EConverged, NothingOutsideBox, PlacesObjectEnd
 from leobt.behaviors.cycle import NextCycle
 from leobt.behaviors.gripper import Gripper
+from leobt.behaviors.hold import HoldForSet
 from leobt.behaviors.loop import LoopUntil
 from leobt.behaviors.motion import Approach, Fix, Hover, Leave, Reset
 from leobt.behaviors.observe import BuildTemplate, ObjectAtRest, Observe
@@ -295,8 +296,18 @@ register(NodeType(
         Param("jaw_length_m", "number", "the jaws' length along the held object (the footprint turned by the gripper's yaw)", 0.03, minimum=0.0, maximum=0.3, unit="m"),
         Param("fixing_reach_m", "number", "p^F by the lever: the placed point farthest from p^L within this distance (≤ δ_f, the default: the paper's p^F, δ_f from p^L)", 0.0, minimum=0.0, maximum=1.0, unit="m"),
         Param("jaw_spare_m", "number", "what the open jaws leave beside the object on each side, (opening − d_O)/2 (the simulated grippers open to d_O + 20 mm): a grasp whose open fingers would land on a wall slides across the object, away from it, by up to this less 2 mm", 0.010, minimum=0.0, maximum=0.1, unit="m"),
+        Param("clear_packed_turns", "boolean", "for an object whose material relaxes: p^L moved across, by up to a finger's thickness + 2 mm, off a packed turn beside it, so the outer finger does not stand on it (an elastic rod springs back to its own shape, and its end moved inwards bulged onto the outer turn)", False),
     ),
     _leaf(PlanReferences), keys=tuple(PlanReferences.KEYS),
+))
+register(NodeType(
+    "places_object_end", "condition", "SUCCESS when this cycle's p^L places the object's end (the last cycle); FAILURE before plan_references.",
+    (), _leaf(PlacesObjectEnd), keys=tuple(PlacesObjectEnd.KEYS),
+))
+register(NodeType(
+    "hold_for_set", "action", "Keep what the arms hold for time_constants relaxation times of the object's material (the backend's clock), so a relaxing foam takes its set before it is let go; SUCCESS at once for a material that does not relax.",
+    (Param("time_constants", "number", "how long to hold, in the material's relaxation times τ (its bending moment relaxes by f·(1 − e^−n))", 3.0, minimum=0.0, maximum=20.0),),
+    _leaf(HoldForSet), keys=tuple(HoldForSet.KEYS),
 ))
 register(NodeType(
     "fix_at_held", "action", "Move p^F, when it lies ahead of p^L, with the active arm's jaws to where they really hold the placed object (a no-op on a stiff arm at p^L); FAILURE before plan_references.",

@@ -9,7 +9,14 @@ import pytest
 from leobt.arms import Arm
 from leobt.catalog import parse_box, parse_object
 from leobt.geometry.pose import Pose4
-from leobt.geometry.reference_points import ReferenceParameters, fixing_from_held, inset_from_walls, nearest_arm, reference_points
+from leobt.geometry.reference_points import (
+    ReferenceParameters,
+    clear_of_packed_turns,
+    fixing_from_held,
+    inset_from_walls,
+    nearest_arm,
+    reference_points,
+)
 from leobt.geometry.template import spiral_template
 
 BOX, PEF = parse_box("270x207x80"), parse_object("PEF-972")
@@ -248,3 +255,40 @@ def test_the_inset_poses_of_p_l_and_p_f_keep_the_grippers_apart(s, previous_k, a
     refs = reference_points(template, s, skeleton, arm, wide, previous_k)
     assert (refs.f < refs.k) == (near.f < near.k) and refs.placing == near.placing
     assert np.linalg.norm(refs.fixing.position[:2] - refs.placing.position[:2]) >= apart + 0.03 - 1e-9
+
+
+def test_a_placing_point_beside_a_packed_turn_moves_off_it_until_the_outer_finger_clears():
+    """PEF-972 in 270x207x80: p*_111 on the inner straight touches the first straight (d_O
+    apart); moved inwards by the finger's thickness + 2 mm, its outer finger clears it. p*_30,
+    on the first straight, has nothing packed beside it and stays."""
+    template = spiral_template(parse_box("270x207x80"), parse_object("PEF-972"))
+    params = ReferenceParameters()
+    width = template.leo.width_m
+    k = 110
+    tangent = template.points[k + 1, :2] - template.points[k - 1, :2]
+    theta = math.atan2(tangent[1], tangent[0])
+    moved = clear_of_packed_turns(template, k, theta, params)
+    shift = moved[:2] - template.points[k, :2]
+    assert np.linalg.norm(shift) == pytest.approx(params.finger_thickness_m + params.finger_gap_m, abs=1e-3)
+    assert shift[1] > 0  # away from the first straight at y = −85 mm, towards the spiral's centre
+    beside = np.abs(template.points[:60, 0] - moved[0]) < params.jaw_length_m / 2 + width / 2
+    nearest = np.min(np.abs(template.points[:60][beside, 1] - moved[1]))
+    assert nearest >= width + params.finger_thickness_m + params.finger_gap_m - 1e-6
+    assert moved[2] == template.points[k, 2]
+    first = clear_of_packed_turns(template, 29, 0.0, params)
+    np.testing.assert_array_equal(first, template.points[29])
+
+
+def test_only_a_relaxing_objects_placing_point_clears_packed_turns():
+    """With clear_packed_turns, PEF (which relaxes) gets a p^L off the template beside a packed
+    turn; SCF of the same length (elastic) keeps the template's."""
+    box = parse_box("270x207x80")
+    params = dataclasses.replace(ReferenceParameters(), clear_packed_turns=True)
+    shifts = {}
+    for spec in ("PEF-972", "SCF-972"):
+        template = spiral_template(box, parse_object(spec))
+        s = 100  # the outer loop packed: the next p^L lies on the inner straight beside it
+        refs = reference_points(template, s, straight_skeleton(0.3), Arm.RIGHT, params, previous_k=64)
+        shifts[spec] = float(np.linalg.norm(refs.placing.position[:2] - inset_from_walls(
+            template.points[refs.k], refs.placing.theta, template, params)[:2]))
+    assert shifts["PEF-972"] > 0.005 and shifts["SCF-972"] == 0.0
