@@ -282,7 +282,7 @@ def camera_ms(engine: Engine) -> float:
 def _rest_variants(name: str) -> list[tuple[str, LEO]]:
     """The catalog object and, when its material relaxes, the same object linear-elastic."""
     leo = parse_object(name)
-    if not leo.material.relaxing_fraction:
+    if not leo.material.relaxes:
         return [(name, leo)]
     elastic = replace(leo, material=replace(leo.material, relaxing_fraction=0.0))
     return [(f"{name} f={leo.material.relaxing_fraction:g}", leo), (f"{name} f=0", elastic)]

@@ -91,6 +91,11 @@ class Material:
     relaxing_fraction: float = 0.0
     relaxation_time_s: float = 10.0
 
+    @property
+    def relaxes(self) -> bool:
+        """Whether part of the bending stress relaxes while a bend is held (f > 0)."""
+        return self.relaxing_fraction > 0.0
+
 
 @dataclass(frozen=True)
 class LEO:
@@ -262,16 +267,15 @@ def material_from_mapping(code: str, data: dict, where: str) -> Material:
             numbers[key] = float(value)
     if numbers["density_kg_m3"] <= 0 or numbers["youngs_modulus_mpa"] <= 0:
         raise SpecError(f"{where}: material {code!r} needs a positive density and Young's modulus")
-    if not numbers.get("relaxing_fraction", 0.0) < 1.0 or numbers.get("relaxation_time_s", 10.0) <= 0:
-        raise SpecError(f"{where}: material {code!r} needs relaxing_fraction below 1 and a positive relaxation_time_s")
     section = CrossSection(shape, numbers["width_mm"] / 1e3, numbers.get("inner_mm", 0.0) / 1e3)
-    return Material(
+    material = Material(
         code=code,
         name=str(data.get("name", code)),
         density_kg_m3=numbers["density_kg_m3"],
         youngs_modulus_pa=numbers["youngs_modulus_mpa"] * 1e6,
         section=section,
-        poisson=numbers.get("poisson", 0.3),
-        relaxing_fraction=numbers.get("relaxing_fraction", 0.0),
-        relaxation_time_s=numbers.get("relaxation_time_s", 10.0),
+        **{key: numbers[key] for key in ("poisson", "relaxing_fraction", "relaxation_time_s") if key in numbers},
     )
+    if not material.relaxing_fraction < 1.0 or material.relaxation_time_s <= 0:
+        raise SpecError(f"{where}: material {code!r} needs relaxing_fraction below 1 and a positive relaxation_time_s")
+    return material

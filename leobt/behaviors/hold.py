@@ -35,7 +35,7 @@ class HoldForSet(Leaf):
     def update(self) -> Status:
         assert self.context is not None, "setup() gives the node its context"
         material = self.context.scenario.leo.material
-        if not material.relaxing_fraction:
+        if not material.relaxes:
             return self.succeed(f"{material.code} does not relax: nothing to hold for")
         clock = self.context.backend.time
         held_s = self.time_constants * material.relaxation_time_s

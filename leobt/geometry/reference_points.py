@@ -290,7 +290,7 @@ def reference_points(
     placing_yaw = _yaw_at(frames, k)
     is_end = k == end_index(template, params.end_margin_m)
     target = template.points[k]
-    if params.clear_packed_turns and template.leo.material.relaxing_fraction > 0:
+    if params.clear_packed_turns and template.leo.material.relaxes:
         target = clear_of_packed_turns(template, k, placing_yaw, params)
     p_l = inset_from_walls(target, placing_yaw, template, params)
     f, p_f, fixing_yaw = _fixing_pose(template, frames, k, f, p_l, placing_yaw, params, target[:2] - template.points[k, :2])
