@@ -46,7 +46,7 @@ class Chain:
         bodies = self.body_ids
         angular = data.cvel[bodies, :3]
         reference = data.subtree_com[model.body_rootid[bodies]]
-        linear = data.cvel[bodies, 3:] + np.cross(angular, data.xipos[bodies] - reference)
+        linear = data.cvel[bodies, 3:] + _cross_rows(angular, data.xipos[bodies] - reference)
         return linear, angular.copy()
 
     def bends(self, data: mujoco.MjData) -> np.ndarray:
@@ -79,6 +79,17 @@ class Chain:
             data.qpos[address : address + 4] = quaternion
         data.qvel[:] = 0.0
         mujoco.mj_forward(model, data)
+
+
+def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise a × b of two (n, 3) arrays, written out: the drag needs it at every physics
+    step, and ``np.cross`` spends most of its ~50 µs on checking and moving axes."""
+    (a1, a2, a3), (b1, b2, b3) = a.T, b.T
+    product = np.empty_like(a)
+    product[:, 0] = a2 * b3 - a3 * b2
+    product[:, 1] = a3 * b1 - a1 * b3
+    product[:, 2] = a1 * b2 - a2 * b1
+    return product
 
 
 def _frame(direction: np.ndarray) -> np.ndarray:
