@@ -111,6 +111,7 @@ class Scenario:
     start: StartSpec = StartSpec()
     arms: tuple[ArmSpec, ArmSpec] | None = None  # None: the default placement for the box
     engine: dict[str, dict[str, Any]] = field(default_factory=dict)
+    materials: dict[str, Material] = field(default_factory=lambda: dict(MATERIALS))  # the catalog and the file's own
 
     def arm_specs(self) -> tuple[ArmSpec, ArmSpec]:
         """The arms, by default on either side of the box along i_B, homes above its short ends."""
@@ -262,6 +263,7 @@ def scenario_from_mapping(data: Any, where: str = "scenario") -> Scenario:
         camera=camera,
         start=start,
         engine=engine,
+        materials=materials,
     )
 
 

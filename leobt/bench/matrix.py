@@ -21,7 +21,7 @@ import numpy as np
 
 from leobt.bench.paper_tables import ACCURACY, SIMILARITY
 from leobt.bench.plot import plot_success
-from leobt.catalog import parse_box, parse_object
+from leobt.catalog import Material, parse_box, parse_object
 from leobt.geometry.template import capacity_m
 from leobt.scenario import Scenario
 
@@ -44,7 +44,7 @@ def _run_job(job: Job) -> dict[str, Any]:
     from leobt.errors import LeobtError
     from leobt.run.session import RunOptions, run_packing
 
-    leo, box = parse_object(job.object_spec), parse_box(job.box_spec)
+    leo, box = parse_object(job.object_spec, job.cell.materials if job.cell else None), parse_box(job.box_spec)
     cell = job.cell if job.cell is not None else Scenario(leo=leo, box=box)
     scenario = replace(cell, leo=leo, box=box, seed=job.seed)
     options = RunOptions(tree=job.tree, scenario=scenario, backend=job.backend, out_dir=job.out_dir,
@@ -59,8 +59,10 @@ def _run_job(job: Job) -> dict[str, Any]:
                 "box": scenario.box.name, "seed": job.seed, "error": True}
 
 
-def fits(object_spec: str, box_spec: str) -> bool:
-    leo, box = parse_object(object_spec), parse_box(box_spec)
+def fits(object_spec: str, box_spec: str, materials: dict[str, Material] | None = None) -> bool:
+    """Whether the object fits the box's Spiral (its length within the capacity); ``materials``:
+    the codes its spec may use (default: the catalog's)."""
+    leo, box = parse_object(object_spec, materials), parse_box(box_spec)
     return leo.width_m < box.width_m and leo.length_m <= capacity_m(box, leo.width_m) + 1e-9
 
 
@@ -88,10 +90,11 @@ def run_matrix(
     10-19 after tuning on 0-9) measure a change without the selection of the ones it was tried on.
     ``cell``: a scenario (arms, camera, engine options) each run takes, with its own object,
     box and seed."""
-    refused = [(o, b) for o in objects for b in boxes if not fits(o, b)]
+    materials = cell.materials if cell is not None else None
+    refused = [(o, b) for o in objects for b in boxes if not fits(o, b, materials)]
     jobs = [
         Job(o, b, seed, tree, backend, out_dir / "runs" / f"{o}_{b}_seed{seed}", max_sim_time_s, cell)
-        for o in objects for b in boxes if fits(o, b) for seed in range(first_seed, first_seed + seeds)
+        for o in objects for b in boxes if fits(o, b, materials) for seed in range(first_seed, first_seed + seeds)
     ]
     reports: list[dict[str, Any]] = []
     started = time.perf_counter()
@@ -102,8 +105,8 @@ def run_matrix(
             _progress(len(reports), len(jobs), started, reports[-1])
     if sys.stderr.isatty():
         sys.stderr.write("\n")
-    rows = [summarise(o, b, [r for r in reports if _key(r) == (parse_object(o).name, parse_box(b).name)])
-            for o in objects for b in boxes if fits(o, b)]
+    rows = [summarise(o, b, [r for r in reports if _key(r) == (parse_object(o, materials).name, parse_box(b).name)])
+            for o in objects for b in boxes if fits(o, b, materials)]
     return {
         "backend": backend, "tree": str(tree), "seeds": seeds, "first_seed": first_seed, "wall_time_s": round(time.perf_counter() - started, 1),
         "rows": rows, "refused": [{"object": o, "box": b} for o, b in refused], "runs": reports,

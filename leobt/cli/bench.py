@@ -27,12 +27,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--max-sim-time", type=float, default=600.0, metavar="S", help="per-run budget of simulated seconds")
     parser.add_argument("--scenario", type=Path, metavar="FILE.yaml",
                         help="a scenario file (docs/scenario.md) whose cell and engine options every run takes; "
-                             "each run's object, box and seed replace the file's")
+                             "each run's object, box and seed replace the file's, and --objects may use its materials")
 
 
 def run(args: argparse.Namespace) -> int:
+    cell = load_scenario(args.scenario) if args.scenario is not None else None
     for spec in args.objects:
-        parse_object(spec)
+        parse_object(spec, cell.materials if cell is not None else None)
     for spec in args.boxes:
         parse_box(spec)
     if args.seeds < 1 or args.workers < 1:
@@ -41,7 +42,6 @@ def run(args: argparse.Namespace) -> int:
         raise LeobtError(f"--first-seed must be 0 or more, got {args.first_seed}")
     if not args.tree.is_file():
         raise LeobtError(f"{args.tree}: no such tree file")
-    cell = load_scenario(args.scenario) if args.scenario is not None else None
     result = run_matrix(args.objects, args.boxes, args.seeds, args.workers, args.out, args.tree,
                         args.backend, args.max_sim_time, args.first_seed, cell)
     first = f" --first-seed {args.first_seed}" if args.first_seed else ""

@@ -91,3 +91,27 @@ def test_a_missing_scenario_file_is_refused_with_exit_2_before_anything_runs(tmp
     assert main(["bench", "--objects", "PUF-250", "--scenario", str(tmp_path / "none.yaml"), "--out", str(tmp_path / "b")]) == 2
     assert "no such scenario file" in capsys.readouterr().err
     assert not (tmp_path / "b").exists()
+
+
+def test_the_objects_may_use_the_scenario_files_materials(tmp_path, capsys):
+    """A material the file defines is an object the bench can run, and its width decides what
+    fits: EVA-250 runs (and fails on the file's bad option), a 210 mm wide WIDE-300 is refused
+    by 270x207x80."""
+    cell = tmp_path / "cell.yaml"
+    cell.write_text("object: EVA-250\nbox: 270x207x80\nmujoco: {finger_contact: soft}\nmaterials:\n"
+                    "  EVA: {density_kg_m3: 30, youngs_modulus_mpa: 0.5, section: circle, width_mm: 40}\n"
+                    "  WIDE: {density_kg_m3: 30, youngs_modulus_mpa: 0.5, section: square, width_mm: 210}\n")
+    out = tmp_path / "b"
+    assert main(["bench", "--objects", "EVA-250", "WIDE-300", "--boxes", "270x207x80", "--seeds", "1", "--workers", "1",
+                 "--backend", "mujoco", "--scenario", str(cell), "--out", str(out)]) == 0
+    result = json.loads((out / "bench.json").read_text())
+    (run,) = result["runs"]
+    assert (run["object"], run["success"]) == ("EVA-250-40", False)
+    assert "'finger_contact' is 'soft'" in run["reason"]
+    assert result["refused"] == [{"object": "WIDE-300", "box": "270x207x80"}]
+
+
+def test_an_object_of_a_material_nobody_defined_is_refused_with_exit_2(tmp_path, capsys):
+    assert main(["bench", "--objects", "EVA-250", "--out", str(tmp_path / "b")]) == 2
+    assert "unknown material 'EVA'" in capsys.readouterr().err
+    assert not (tmp_path / "b").exists()
