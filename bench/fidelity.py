@@ -16,8 +16,8 @@ Printed, for each engine and model:
   and let go (leobt.backends.sim.template_rest), per contact model of the engine: at each of
   REST_AT_S, how far its centre line is from the template (mean, largest), how high it rose,
   how far it left the box. The paper's packed rods lie on their templates; a rod that does not
-  rest there cannot be packed in that simulator. A material that relaxes (PEF, its catalog
-  relaxing_fraction) is laid there linear-elastic too, the evidence for its relaxation.
+  rest there cannot be packed in that simulator. A material that relaxes (PEF and PUF, their
+  catalog relaxing_fraction) is laid there linear-elastic too, to show what the relaxation does.
 - milliseconds per camera frame (capture(): render, noise, dropout), median of CAMERA_FRAMES.
   Target: <= 50 ms at 640 x 480.
 

@@ -78,8 +78,12 @@ class Material:
     cent where a foam is linear, and there it creeps and yields. A linear-elastic PEF-972 laid
     on its Spiral in 270x207x80 springs out of the box within 30 s, where the paper's packed
     rod stays: f = 0.6 over τ = 10 s is the least (of 0.3, 0.45, 0.6) that keeps it in the box
-    for 60 s (docs/simulation.md, "Stress relaxation"). PUF, SCF and NL stay on their Spirals
-    linear-elastic, so nothing asks for it there and they keep f = 0.
+    for 60 s (docs/simulation.md, "Stress relaxation"). PUF, the other polymer foam, is given
+    the same f and τ: flexible polyurethane foams are markedly viscoelastic (their hysteresis
+    loss in compression is tens of per cent), and its Spirals rest either way, but its long
+    rods are packed only if a held bend takes a set (PUF-830 in 270x207x80 on MuJoCo: 1 of 10
+    seeds linear-elastic, 10 of 10 relaxing; docs/mujoco.md, round 15). The silicone foam and
+    the latex (SCF, NL) are elastomers that spring back: f = 0.
     """
 
     code: str
@@ -179,7 +183,7 @@ MATERIALS: dict[str, Material] = {
     m.code: m
     for m in (
         Material("NL", "natural latex", 67.23, 0.032e6, CrossSection(Shape.CIRCLE, 0.098)),
-        Material("PUF", "polyurethane foam", 38.76, 0.185e6, CrossSection(Shape.SQUARE, 0.030)),
+        Material("PUF", "polyurethane foam", 38.76, 0.185e6, CrossSection(Shape.SQUARE, 0.030), relaxing_fraction=0.6),
         Material("SCF", "silicone foam", 62.50, 0.325e6, CrossSection(Shape.RING, 0.034, 0.014)),
         Material("PEF", "polyethylene foam", 16.17, 0.992e6, CrossSection(Shape.CIRCLE, 0.038), relaxing_fraction=0.6),
     )

@@ -21,7 +21,7 @@ def test_paper_materials_match_the_properties_table():
     }
     assert len(PAPER_OBJECTS) == 13
     relaxing = {code: (m.relaxing_fraction, m.relaxation_time_s) for code, m in MATERIALS.items() if m.relaxing_fraction}
-    assert relaxing == {"PEF": (0.6, 10.0)}  # assumed, not in the table: docs/simulation.md, "Stress relaxation"
+    assert relaxing == {"PEF": (0.6, 10.0), "PUF": (0.6, 10.0)}  # assumed, not in the table: docs/simulation.md, "Stress relaxation"
 
 
 def test_object_specs_with_and_without_width():
