@@ -9,7 +9,10 @@ doc: >
   left outside but part of the packed object stands above its layer, the active arm presses
   it down and holds it while the assistant lets go and resets (press.yaml); then both arms go
   back to x(t0) (Reset, "needed to visually observe the object") and a last observation,
-  with nothing occluding the box, gives the final e.
+  with nothing occluding the box, gives the final e. Part of the object may stand up only once
+  the assistant's press is lifted (PEF-600 in 270x207x80: a straight tail against the +x wall
+  bows up 49 mm): if that look finds it raised, the active arm presses once more and the look
+  after that press gives the final e.
 defaults:
   delta_h_m: 0.08     # Δh, Hover's height above a reference
   delta_f_m: 0.012    # Δf, Fix's height above the centre line z* (a PEF-38 rod's top is at 0.019)
@@ -84,4 +87,24 @@ root:
           name: final-look
           attempts: 3
           child: observe
+      - selector:
+          name: flat-when-free
+          memory: true
+          children:  # one more press if the object stands up once nothing holds it
+            - object_lies_flat: {tolerance_m: 0.012}
+            - sequence:
+                name: press-when-free
+                children:
+                  - subtree: {file: press.yaml}
+                  - movement: {arm: active, gripper: keep, primitive: reset}
+                  - retry:
+                      name: look-when-free
+                      attempts: 8
+                      child:
+                        sequence:
+                          name: still-when-free
+                          children:
+                            - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
+                            - observe: {history: replace}
+            - success
       - e_converged: {tolerance: 0.25}

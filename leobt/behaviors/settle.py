@@ -28,7 +28,9 @@ from leobt.geometry.reference_points import ReferenceParameters, gripper_yaw_acr
 class _RaisedLeaf(Leaf):
     """Reads the last observation's packed points P and the template; what lies where the
     assistant still presses is left out (the object rises from under a press, and a second
-    gripper cannot press there: PEF-600's press went into the assistant's palm)."""
+    gripper cannot press there: PEF-600's press went into the assistant's palm). An assistant
+    at home above the box presses nothing, and nothing is left out: a footprint round its home
+    over the −x end hid a tail standing up there from the look after both arms had left."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {"/perception": Access.READ, "/model": Access.READ, "/assistant": Access.READ}
 
@@ -38,9 +40,10 @@ class _RaisedLeaf(Leaf):
         points = np.asarray(self.read("/perception").inside_points, dtype=float).reshape(-1, 3)
         backend = self.context.backend
         assistant = backend.pose(self.read("/assistant"))
-        reach = 2 * backend.gripper_size_m[0] + GRIPPER_CLEARANCE_M
-        away = np.linalg.norm(points[:, :2] - assistant.position[:2], axis=1) > reach
-        return most_raised(points[away], template.points, self.context.scenario.leo.width_m)
+        if assistant.z <= self.context.scenario.box.height_m:  # pressing in the box, not at home above it
+            reach = 2 * backend.gripper_size_m[0] + GRIPPER_CLEARANCE_M
+            points = points[np.linalg.norm(points[:, :2] - assistant.position[:2], axis=1) > reach]
+        return most_raised(points, template.points, self.context.scenario.leo.width_m)
 
 
 class ObjectLiesFlat(_RaisedLeaf):

@@ -134,3 +134,34 @@ def test_pack_loops_the_four_behaviors_until_nothing_is_outside_and_e_converges(
     history_e = Blackboard.get("/history")
     assert [round(d.s / d.m, 1) for d in history_e][0] == 0.0 and history_e[-1].s == history_e[-1].m
     assert abs(history_e[-1].e - scenario.leo.width_m / 2) <= 0.25 * scenario.leo.width_m / 2
+
+
+def test_pack_presses_once_more_when_the_final_look_finds_the_object_standing_up(scenario, tmp_path):
+    """The looks of the cycles see the packed object flat (the assistant still presses); once
+    both arms have left, the final look sees part of it 40 mm up (a tail that bowed up against
+    a wall): the active arm presses there, goes home, and the look after that press, flat
+    again, gives the final e."""
+    template = spiral_template(scenario.box, scenario.leo)
+    packed, bowed = template.points, template.points.copy()
+    bowed[-30:-10, 2] += 0.04 * np.sin(np.linspace(0.0, np.pi, 20))  # a bow, no steeper than 45°
+    shape = (scenario.camera.height, scenario.camera.width)
+    # frames() up to the cycles' last look; then the final look's view and the three of the look after the press
+    views = frames(scenario) + [render(scenario.camera.K, scenario.camera.T_box_camera, shape,
+                                       [Rod(rod, scenario.leo.section)], box=scenario.box, seed=20 + k)
+                                for k, rod in enumerate([bowed, packed, packed, packed])]
+    backend = ScriptedBackend(scenario, frames=views)
+    tree = tree_from_yaml(f"root:\n  subtree: {{file: {TREES / 'pack.yaml'}}}\n", tmp_path, backend)
+    history = run_until_done(tree, backend)
+    assert history[-1]["pack"] == "SUCCESS", tree.root.tip().feedback_message
+    assert any(tick.get("pack/flat-when-free/press-when-free") == "SUCCESS" for tick in history)
+    calls = [call for call in backend.calls if call[0] != "capture"]
+    clear_view = [motion(R), motion(L), gripper(L, "open"), motion(L)]
+    end = len(GRASP + PLACE + RELEASE + CHANGE) * 2 - len(CHANGE) + len(clear_view)
+    # press.yaml by Right (hover, approach, fix; Left leaves and resets again from home; Right
+    # holds, leaves), then Right back home
+    press = [gripper(R, "close"), motion(R), gripper(R, "close"), motion(R), gripper(R, "close"), motion(R),
+             motion(L), gripper(L, "open"), motion(L), motion(R), motion(R)]
+    assert calls[end:] == press
+    assert backend.captures == 1 + 3 + 3 + 3 + 1 + 3
+    final = Blackboard.get("/history")[-1]
+    assert abs(final.e - scenario.leo.width_m / 2) <= 0.25 * scenario.leo.width_m / 2

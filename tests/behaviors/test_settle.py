@@ -79,3 +79,16 @@ def test_where_the_assistant_still_presses_nothing_is_pressed_again(scenario, tm
     backend.poses[Arm.RIGHT] = Pose4(apex[0] + 0.02, apex[1], 0.02, 0.0)
     tree = tree_from_yaml("root:\n  object_lies_flat: {tolerance_m: 0.012}\n", tmp_path, backend)
     assert run_until_done(tree, backend)[-1]["object_lies_flat"] == "SUCCESS"
+
+
+def test_an_assistant_at_home_hides_nothing_below_it(scenario, tmp_path):
+    """The look after both arms have left: the assistant's home is above the box's end, within
+    a press's footprint of the −x apex, but it presses nothing there, so the raised bend counts."""
+    template = spiral_template(scenario.box, scenario.leo)
+    bend = int(np.argmin(template.points[:, 0]))
+    observed(scenario, packed_top(template, scenario.leo.width_m, bump_at=bend, bump_m=0.04))
+    backend = ScriptedBackend(scenario)
+    apex = template.points[bend]
+    backend.poses[Arm.RIGHT] = Pose4(apex[0] + 0.02, apex[1], scenario.box.height_m + 0.2, 0.0)
+    tree = tree_from_yaml("root:\n  object_lies_flat: {tolerance_m: 0.012}\n", tmp_path, backend)
+    assert run_until_done(tree, backend)[-1]["object_lies_flat"] == "FAILURE"

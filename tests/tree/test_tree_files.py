@@ -43,7 +43,8 @@ def test_pack_is_the_papers_loop_over_the_four_behaviors():
     assert loop.type == "loop_until" and loop.children[0].type == "nothing_outside_box"
     cycle = [child.name for child in spec.node("pack/cycles/cycle").children]
     assert cycle[2:5] == ["grasp", "place", "release"]
-    assert [node.subtree.name for node in spec.walk() if node.subtree] == ["grasp.yaml", "place.yaml", "release.yaml", "change.yaml", "press.yaml"]
+    assert [node.subtree.name for node in spec.walk() if node.subtree] == [
+        "grasp.yaml", "place.yaml", "release.yaml", "change.yaml", "press.yaml", "press.yaml"]  # the last: flat-when-free
     assert spec.root.children[-1].type == "e_converged"
     assert required_capabilities(spec) == {Capability.MOTION, Capability.GRIPPER, Capability.CAMERA}
 
@@ -53,11 +54,12 @@ def test_a_backend_without_a_camera_is_refused_naming_the_node():
     with pytest.raises(CapabilityError) as caught:
         check_capabilities(spec, {Capability.MOTION, Capability.GRIPPER}, "backend 'blind'")
     lines = str(caught.value).splitlines()
-    # the five observe nodes (first look, each cycle's look, the look again after a change, the
-    # look after a last press, final look) and the three looks' object_at_rest
-    assert len(lines) == 8
+    # the six observe nodes (first look, each cycle's look, the look again after a change, the
+    # look after a last press, final look, the look after a press when free) and the four
+    # looks' object_at_rest
+    assert len(lines) == 10
     assert all(("observe" in line or "object_at_rest" in line) and "needs camera, which backend 'blind' lacks" in line for line in lines)
-    assert sum("pack.yaml:" in line for line in lines) == 6 and sum("change.yaml:" in line for line in lines) == 2
+    assert sum("pack.yaml:" in line for line in lines) == 8 and sum("change.yaml:" in line for line in lines) == 2
 
 
 def test_the_schema_refuses_what_the_loader_refuses():
