@@ -12,6 +12,7 @@ from leobt.errors import LeobtError
 from leobt.scenario import load_scenario
 
 HELP = "run the paper's experiment matrix (objects x boxes x seeds) and write tables beside the paper's"
+DEFAULT_MAX_SIM_TIME_S = 600.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -24,7 +25,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", type=Path, default=Path("runs/bench"), help="output folder (default runs/bench)")
     parser.add_argument("--tree", type=Path, default=Path("trees/pack.yaml"), help="the tree (default trees/pack.yaml)")
     parser.add_argument("--backend", default="pybullet", help="pybullet (default) or mujoco")
-    parser.add_argument("--max-sim-time", type=float, default=600.0, metavar="S", help="per-run budget of simulated seconds")
+    parser.add_argument("--max-sim-time", type=float, default=DEFAULT_MAX_SIM_TIME_S, metavar="S",
+                        help=f"per-run budget of simulated seconds (default {DEFAULT_MAX_SIM_TIME_S:g})")
     parser.add_argument("--scenario", type=Path, metavar="FILE.yaml",
                         help="a scenario file (docs/scenario.md) whose cell and engine options every run takes; "
                              "each run's object, box and seed replace the file's, and --objects may use its materials")
@@ -46,9 +48,10 @@ def run(args: argparse.Namespace) -> int:
                         args.backend, args.max_sim_time, args.first_seed, cell)
     first = f" --first-seed {args.first_seed}" if args.first_seed else ""
     scenario = f" --scenario {args.scenario}" if args.scenario is not None else ""
+    budget = f" --max-sim-time {args.max_sim_time:g}" if args.max_sim_time != DEFAULT_MAX_SIM_TIME_S else ""
     command = (
         f"leobt bench --objects {' '.join(args.objects)} --boxes {' '.join(args.boxes)} --seeds {args.seeds}{first} "
-        f"--workers {args.workers} --backend {args.backend} --tree {args.tree}{scenario} --out {args.out}"
+        f"--workers {args.workers} --backend {args.backend} --tree {args.tree}{scenario}{budget} --out {args.out}"
     )
     write_results(result, args.out, command)
     print(f"wrote {args.out / 'bench.md'}, {args.out / 'bench.json'} and {args.out / 'bench.png'} (packed runs per object and box)")

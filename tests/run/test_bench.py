@@ -80,11 +80,11 @@ def test_a_scenario_file_gives_every_run_its_cell_and_engine_options(tmp_path):
     cell.write_text("object: PEF-972\nbox: 270x207x80\nmujoco: {finger_contact: soft}\n")
     out = tmp_path / "b"
     assert main(["bench", "--objects", "PUF-250", "--boxes", "314x232x80", "--seeds", "1", "--workers", "1",
-                 "--backend", "mujoco", "--scenario", str(cell), "--out", str(out)]) == 0
+                 "--backend", "mujoco", "--scenario", str(cell), "--max-sim-time", "30", "--out", str(out)]) == 0
     (run,) = json.loads((out / "bench.json").read_text())["runs"]
     assert (run["object"], run["box"], run["success"]) == ("PUF-250-30", "314x232x80", False)
     assert "'finger_contact' is 'soft'; accepted: box, round" in run["reason"]
-    assert f"--scenario {cell}" in (out / "bench.md").read_text()
+    assert f"--scenario {cell} --max-sim-time 30 --out" in (out / "bench.md").read_text()  # the command that made it
 
 
 def test_a_missing_scenario_file_is_refused_with_exit_2_before_anything_runs(tmp_path, capsys):
