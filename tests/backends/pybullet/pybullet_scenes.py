@@ -16,8 +16,10 @@ BOX = parse_box("270x207x80")
 
 
 def scenario(spec: str = "PEF-360", segments: int = 12, first_end=(0.18, -0.2), **fields) -> Scenario:
+    """``materials`` (in ``fields``): the codes the spec may use, as a scenario file's."""
     start = fields.pop("start", StartSpec(first_end_m=first_end, jitter_m=0.0, jitter_rad=0.0))
-    return Scenario(leo=parse_object(spec), box=BOX, start=start, engine={"pybullet": {"segments": segments}}, **fields)
+    leo = parse_object(spec, fields.get("materials"))
+    return Scenario(leo=leo, box=BOX, start=start, engine={"pybullet": {"segments": segments}}, **fields)
 
 
 @pytest.fixture

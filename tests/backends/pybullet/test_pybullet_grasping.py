@@ -1,9 +1,12 @@
 """Grasp, lift, follow, release, press, spring back: the rod behaves like a held foam rod."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from leobt.arms import Arm
 from leobt.backends.base import CommandState
+from leobt.catalog import MATERIALS
 from leobt.motion.polyline import distance_to_polyline
 
 from pybullet_scenes import grasp_at, gripper, move, settle
@@ -111,7 +114,10 @@ def test_closing_a_pressing_gripper_again_does_not_take_hold_of_the_rod(make_bac
 
 
 def test_a_rod_bent_by_hand_springs_back_when_released(make_backend):
-    backend = make_backend("PUF-360")
+    # A linear-elastic PUF: the catalog's relaxes, and springs back by its unrelaxed part at
+    # once and the rest over τ (test_pybullet_rod.py measures that)
+    elastic = replace(MATERIALS["PUF"], relaxing_fraction=0.0)
+    backend = make_backend("PUF-360", materials={**MATERIALS, "PUF": elastic})
     line = backend.true_centreline()
     held = line[len(line) // 2]
     # The left arm holds the rod in the air by its middle, where it droops to rest.
