@@ -21,10 +21,14 @@ Printed, for each engine and model:
 - milliseconds per camera frame (capture(): render, noise, dropout), median of CAMERA_FRAMES.
   Target: <= 50 ms at 640 x 480.
 
+Then the rod model's figures of every engine that ran, side by side in one table (droop to
+the elastica, the folds' real-time factors and share in the box, camera ms per frame): the
+engines' ratios measured in the same run.
+
 Engines plug in through ENGINES: a name for the backend registry, per object model the
 function that runs the cantilever, and the rod contact models to compare at rest.
 
-Run: ``python bench/fidelity.py [--engine NAME] [--model rod|softbody]``
+Run: ``python bench/fidelity.py [--engine NAME ...] [--model rod|softbody]`` (every engine by default)
 """
 
 from __future__ import annotations
@@ -310,17 +314,21 @@ def main() -> None:
     parser.add_argument("--engine", choices=sorted(ENGINES), action="append")
     parser.add_argument("--model", choices=("rod", "softbody"), action="append")
     args = parser.parse_args()
-    for name in args.engine or sorted(ENGINES):
+    engines = args.engine or sorted(ENGINES)
+    side_by_side: dict[str, dict[str, str]] = {}  # row -> engine -> the figure, for the rod model
+    for name in engines:
         engine = ENGINES[name]
         print(f"== {name}")
         for model in args.model or sorted(engine.cantilever, key=lambda m: m != "rod"):
+            row = side_by_side if model == "rod" else {}
             print(f"-- model {model}: cantilever of {CANTILEVER_M * 1e3:.0f} mm, droop ratio to theory")
             print(f"   {'material':<9}{'droop mm':>10}{'/small':>9}{'/elastica':>10}")
             for code in ("PEF", "PUF", "SCF", "NL"):
                 leo = parse_object(f"{code}-{CANTILEVER_M * 1e3:.0f}")
                 droop = engine.cantilever[model](leo)
-                print(f"   {code:<9}{droop * 1e3:>10.1f}{droop / small_droop_m(leo, CANTILEVER_M):>9.3f}"
-                      f"{droop / elastica_droop_m(leo, CANTILEVER_M):>10.3f}")
+                to_elastica = droop / elastica_droop_m(leo, CANTILEVER_M)
+                print(f"   {code:<9}{droop * 1e3:>10.1f}{droop / small_droop_m(leo, CANTILEVER_M):>9.3f}{to_elastica:>10.3f}")
+                row.setdefault(f"{code} droop / elastica", {})[name] = f"{to_elastica:.3f}"
             for arms in ("floating", "ur3") if model == "rod" else ("floating",):
                 backend = create_backend(engine.backend, fold_scenario(model, arms))
                 try:
@@ -330,9 +338,26 @@ def main() -> None:
                 print(f"   fold {FOLD_OBJECT} into {FOLD_BOX}, {arms} arms: {report.simulated_s:.1f} s simulated "
                       f"in {report.wall_s:.1f} s, RTF {report.real_time_factor:.2f}, {report.inside_share:.0%} of "
                       f"the centre line in the box{'; ' + report.problem if report.problem else ''}")
+                row.setdefault(f"fold RTF, {arms} arms", {})[name] = f"{report.real_time_factor:.2f}"
+                row.setdefault(f"fold in the box, {arms} arms", {})[name] = f"{report.inside_share:.0%}"
         print_rest(engine)
         camera = CameraSpec()
-        print(f"-- camera: {camera_ms(engine):.1f} ms per {camera.width} x {camera.height} frame")
+        milliseconds = camera_ms(engine)
+        print(f"-- camera: {milliseconds:.1f} ms per {camera.width} x {camera.height} frame")
+        side_by_side.setdefault(f"camera ms per {camera.width} x {camera.height} frame", {})[name] = f"{milliseconds:.1f}"
+    print_side_by_side(side_by_side, engines)
+
+
+def print_side_by_side(rows: dict[str, dict[str, str]], engines: list[str]) -> None:
+    """The rod model's figures of every engine that ran, one column each (issue: both engines
+    side by side), measured in this run."""
+    if not rows:
+        return
+    print("-- side by side, model rod")
+    width = max(len(label) for label in rows) + 2
+    print("   " + "".ljust(width) + "".join(f"{name:>12}" for name in engines))
+    for label, figures in rows.items():
+        print("   " + label.ljust(width) + "".join(f"{figures.get(name, '—'):>12}" for name in engines))
 
 
 if __name__ == "__main__":
