@@ -34,7 +34,7 @@ root:
               name: cycle
               children:
                 - next_cycle: {max_cycles: 6}
-                - plan_references: {placing_offset_m: 0.05, fixing_distance_m: 0.10, clear_packed_turns: true}
+                - plan_references: {placing_offset_m: 0.05, fixing_distance_m: 0.10, clear_packed_turns: true, overbend_end: true}
                 - subtree: {file: grasp.yaml}
                 - subtree: {file: place.yaml}
                 - subtree: {file: release.yaml}

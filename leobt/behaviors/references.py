@@ -38,6 +38,7 @@ class PlanReferences(Leaf):
         fixing_reach_m: float,
         jaw_spare_m: float,
         clear_packed_turns: bool,
+        overbend_end: bool,
         remap: Mapping[str, str] | None = None,
     ) -> None:
         super().__init__(name=name, remap=remap)
@@ -46,6 +47,7 @@ class PlanReferences(Leaf):
             wall_clearance_m=wall_clearance_m, end_margin_m=end_margin_m,
             finger_thickness_m=finger_thickness_m, jaw_length_m=jaw_length_m,
             fixing_reach_m=fixing_reach_m, jaw_spare_m=jaw_spare_m, clear_packed_turns=clear_packed_turns,
+            overbend_end=overbend_end,
         )
 
     def room_for_both(self) -> ReferenceParameters:

@@ -114,6 +114,7 @@ class ReferenceParameters:
     grasp_slide_m: float = 0.10  # how far along the object p^G (and p^L with it) may move to find room
     grippers_apart_m: float = 0.0  # least distance between the inset p^L and p^F: two gripper body radii
     clear_packed_turns: bool = False  # a relaxing object's p^L moved off a packed turn beside it (clear_of_packed_turns)
+    overbend_end: bool = False  # a relaxing object's end placed inside its last turn (overbent_end)
 
 
 @dataclass(frozen=True)
@@ -294,6 +295,8 @@ def reference_points(
         target = clear_of_packed_turns(template, k, placing_yaw, params)
     p_l = inset_from_walls(target, placing_yaw, template, params)
     f, p_f, fixing_yaw = _fixing_pose(template, frames, k, f, p_l, placing_yaw, params, target[:2] - template.points[k, :2])
+    if is_end and params.overbend_end and template.leo.material.relaxes:
+        p_l = overbent_end(template, k, p_l, params)
     return ReferencePoints(
         k=k,
         f=f,
@@ -304,6 +307,38 @@ def reference_points(
         is_end=is_end,
         grasp_heading=frame_yaw(skeleton_frames[min(g, len(skeleton_frames) - 1)]),
     )
+
+
+def overbent_end(template: Template, k: int, placing: np.ndarray, params: ReferenceParameters) -> np.ndarray:
+    """The end cycle's p^L moved towards the centre of the semicircle it lies on, by d_O/2 (less
+    if the jaws would not fit inside the turn), so that the end springs back onto the template.
+
+    A relaxing foam held 3τ before the jaws open keeps 1 − f·(1 − e^−3) = 43 % of its bending
+    moment (PEF, PUF): let go, the end springs out by that share of its bend, onto the turn
+    beside it (PEF-830 in 314x232x80 on MuJoCo: onto the first straight's start, 10 of 10
+    seeds). Overbent by that share of the radius (31 mm there) the end lands on the template,
+    but PEF-558 in 314x232x80 (41 mm) had its end pulled out of place on 6 of 10 seeds; by
+    d_O/2, PEF-830 there packs on 10 of 10 seeds and PEF-558 on 9. The
+    turn's centre is that of the circle through p*_k−20, p*_k−10 and p*_k; on a straight (a
+    circle wider than the box) p^L stays."""
+    a, b, c = template.points[[max(k - 20, 0), max(k - 10, 0), k], :2]
+    determinant = 2 * (a[0] * (b[1] - c[1]) + b[0] * (c[1] - a[1]) + c[0] * (a[1] - b[1]))
+    if abs(determinant) < 1e-12:
+        return placing
+    squares = a @ a, b @ b, c @ c
+    centre = np.array([
+        squares[0] * (b[1] - c[1]) + squares[1] * (c[1] - a[1]) + squares[2] * (a[1] - b[1]),
+        squares[0] * (c[0] - b[0]) + squares[1] * (a[0] - c[0]) + squares[2] * (b[0] - a[0]),
+    ]) / determinant
+    towards = centre - placing[:2]
+    radius = float(np.linalg.norm(towards))
+    if radius > template.box.width_m / 2:
+        return placing
+    width = template.leo.width_m
+    shift = max(0.0, min(width / 2, radius - (width / 2 + params.finger_thickness_m + params.finger_gap_m)))
+    moved = np.array(placing, dtype=float)
+    moved[:2] += shift * towards / radius
+    return moved
 
 
 def _fixing_pose(template: Template, frames: np.ndarray, k: int, f: int, p_l: np.ndarray, placing_yaw: float,

@@ -297,6 +297,7 @@ register(NodeType(
         Param("fixing_reach_m", "number", "p^F by the lever: the placed point farthest from p^L within this distance (≤ δ_f, the default: the paper's p^F, δ_f from p^L)", 0.0, minimum=0.0, maximum=1.0, unit="m"),
         Param("jaw_spare_m", "number", "what the open jaws leave beside the object on each side, (opening − d_O)/2 (the simulated grippers open to d_O + 20 mm): a grasp whose open fingers would land on a wall slides across the object, away from it, by up to this less 2 mm", 0.010, minimum=0.0, maximum=0.1, unit="m"),
         Param("clear_packed_turns", "boolean", "for an object whose material relaxes: p^L moved across, by up to a finger's thickness + 2 mm, off a packed turn beside it, so the outer finger does not stand on it (an elastic rod springs back to its own shape, and its end moved inwards bulged onto the outer turn)", False),
+        Param("overbend_end", "boolean", "for an object whose material relaxes: the end cycle's p^L moved towards the centre of its semicircle by d_O/2 (less if the jaws would not fit inside the turn), so that the end, let go, springs back onto the template instead of onto the turn beside it", False),
     ),
     _leaf(PlanReferences), keys=tuple(PlanReferences.KEYS),
 ))

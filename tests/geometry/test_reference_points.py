@@ -292,3 +292,41 @@ def test_only_a_relaxing_objects_placing_point_clears_packed_turns():
         shifts[spec] = float(np.linalg.norm(refs.placing.position[:2] - inset_from_walls(
             template.points[refs.k], refs.placing.theta, template, params)[:2]))
     assert shifts["PEF-972"] > 0.005 and shifts["SCF-972"] == 0.0
+
+
+def end_refs(spec: str, box_spec: str, overbend: bool):
+    """The end cycle's reference points (everything but the last 100 mm packed)."""
+    template = spiral_template(parse_box(box_spec), parse_object(spec))
+    params = dataclasses.replace(ReferenceParameters(), overbend_end=overbend)
+    s = int(np.searchsorted(template.arclength, template.length_m - 0.1))
+    refs = reference_points(template, s, straight_skeleton(0.2), Arm.RIGHT, params, previous_k=s - 1)
+    assert refs.is_end
+    return template, refs
+
+
+def test_the_end_of_a_relaxing_object_is_placed_half_its_width_inside_its_last_turn():
+    """PEF-830 in 314x232x80 ends on the second semicircle, about C_ev (Algorithm 1): with
+    overbend_end its p^L moves d_O/2 towards that centre; p^F stays."""
+    box = parse_box("314x232x80")
+    d = 0.038
+    centre = np.array([box.length_m / 2 - box.width_m / 2 + d / 2, d / 2])  # C_ev
+    template, plain = end_refs("PEF-830", "314x232x80", overbend=False)
+    _, bent = end_refs("PEF-830", "314x232x80", overbend=True)
+    move = bent.placing.position[:2] - plain.placing.position[:2]
+    assert np.linalg.norm(move) == pytest.approx(d / 2)
+    towards = centre - plain.placing.position[:2]
+    assert move @ towards / (np.linalg.norm(move) * np.linalg.norm(towards)) == pytest.approx(1.0, abs=1e-6)
+    assert bent.fixing == plain.fixing and bent.k == plain.k
+
+
+def test_a_tight_last_turn_leaves_the_jaws_room_and_a_straight_end_or_an_elastic_one_stays():
+    # PEF-972 in 270x207x80 ends on the third semicircle (radius 46.5 mm): the jaws, d_O/2 + a
+    # finger + 2 mm across, keep inside it, so p^L moves less than d_O/2
+    _, plain = end_refs("PEF-972", "270x207x80", overbend=False)
+    _, bent = end_refs("PEF-972", "270x207x80", overbend=True)
+    assert 0.001 < np.linalg.norm(bent.placing.position[:2] - plain.placing.position[:2]) < 0.019
+    # PEF-558 in 270x207x80 ends on a straight; SCF, elastic, springs back whatever the jaws did
+    for spec, box in (("PEF-558", "270x207x80"), ("SCF-830", "314x232x80")):
+        _, plain = end_refs(spec, box, overbend=False)
+        _, bent = end_refs(spec, box, overbend=True)
+        assert bent.placing == plain.placing
