@@ -319,8 +319,11 @@ def overbent_end(template: Template, k: int, placing: np.ndarray, params: Refere
     seeds). Overbent by that share of the radius (31 mm there) the end lands on the template,
     but PEF-558 in 314x232x80 (41 mm) had its end pulled out of place on 6 of 10 seeds; by
     d_O/2, PEF-830 there packs on 10 of 10 seeds and PEF-558 on 9. The
-    turn's centre is that of the circle through p*_k−20, p*_k−10 and p*_k; on a straight (a
-    circle wider than the box) p^L stays."""
+    turn's centre is that of the circle through p*_k−20, p*_k−10 and p*_k: the bend of the
+    ~110 mm laid just before the end, not the Spiral piece p*_k lies on, so an end on a short
+    straight after a semicircle (PEF-558 in 314x232x80) is overbent too, and one just into a
+    semicircle less. Where that circle is wider than the box (a straight) p^L stays. The
+    pieces' own centres would move 7 of the 16 relaxing pairs' ends differently; not measured."""
     a, b, c = template.points[[max(k - 20, 0), max(k - 10, 0), k], :2]
     determinant = 2 * (a[0] * (b[1] - c[1]) + b[0] * (c[1] - a[1]) + c[0] * (a[1] - b[1]))
     if abs(determinant) < 1e-12:
