@@ -12,7 +12,10 @@ doc: >
   with nothing occluding the box, gives the final e. Part of the object may stand up only once
   the assistant's press is lifted (PEF-600 in 270x207x80: a straight tail against the +x wall
   bows up 49 mm): if that look finds it raised, the active arm presses once more and the look
-  after that press gives the final e.
+  after that press gives the final e. Those presses repeat (up to three) until no place
+  stands more than 2 mm above its layer: an end springing back as its jaws open lifts the
+  outer turns 5-8 mm, wedged between the wall and the next turn, and each lifted millimetre
+  adds to e (PEF-972 in 270x207x80: e 23.5 mm after one press, 19.7 after three).
 defaults:
   delta_h_m: 0.08     # Δh, Hover's height above a reference
   delta_f_m: 0.012    # Δf, Fix's height above the centre line z* (a PEF-38 rod's top is at 0.019)
@@ -90,21 +93,25 @@ root:
       - selector:
           name: flat-when-free
           memory: true
-          children:  # one more press if the object stands up once nothing holds it
-            - object_lies_flat: {tolerance_m: 0.012}
-            - sequence:
-                name: press-when-free
-                children:
-                  - subtree: {file: press.yaml}
-                  - movement: {arm: active, gripper: keep, primitive: reset}
-                  - retry:
-                      name: look-when-free
-                      attempts: 8
-                      child:
-                        sequence:
-                          name: still-when-free
-                          children:
-                            - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
-                            - observe: {history: replace}
+          children:  # more presses if the object stands up once nothing holds it
+            - loop_until:
+                name: flat-free-loop
+                max_iterations: 3
+                condition: {object_lies_flat: {tolerance_m: 0.002}}
+                child:
+                  sequence:
+                    name: press-when-free
+                    children:
+                      - subtree: {file: press.yaml}
+                      - movement: {arm: active, gripper: keep, primitive: reset}
+                      - retry:
+                          name: look-when-free
+                          attempts: 8
+                          child:
+                            sequence:
+                              name: still-when-free
+                              children:
+                                - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
+                                - observe: {history: replace}
             - success
       - e_converged: {tolerance: 0.25}

@@ -136,32 +136,36 @@ def test_pack_loops_the_four_behaviors_until_nothing_is_outside_and_e_converges(
     assert abs(history_e[-1].e - scenario.leo.width_m / 2) <= 0.25 * scenario.leo.width_m / 2
 
 
-def test_pack_presses_once_more_when_the_final_look_finds_the_object_standing_up(scenario, tmp_path):
+@pytest.mark.parametrize("presses", [1, 2])
+def test_pack_presses_again_while_the_free_object_stands_up(scenario, tmp_path, presses):
     """The looks of the cycles see the packed object flat (the assistant still presses); once
     both arms have left, the final look sees part of it 40 mm up (a tail that bowed up against
-    a wall): the active arm presses there, goes home, and the look after that press, flat
-    again, gives the final e."""
+    a wall): the active arm presses there and goes home, and presses again while the look
+    after its press still finds it raised; the look after the last press, flat again, gives
+    the final e."""
     template = spiral_template(scenario.box, scenario.leo)
     packed, bowed = template.points, template.points.copy()
     bowed[-30:-10, 2] += 0.04 * np.sin(np.linspace(0.0, np.pi, 20))  # a bow, no steeper than 45°
     shape = (scenario.camera.height, scenario.camera.width)
-    # frames() up to the cycles' last look; then the final look's view and the three of the look after the press
+    # frames() up to the cycles' last look; then the final look's view, and three for each look after a press
+    rods = [bowed] + [bowed] * 3 * (presses - 1) + [packed] * 3
     views = frames(scenario) + [render(scenario.camera.K, scenario.camera.T_box_camera, shape,
                                        [Rod(rod, scenario.leo.section)], box=scenario.box, seed=20 + k)
-                                for k, rod in enumerate([bowed, packed, packed, packed])]
+                                for k, rod in enumerate(rods)]
     backend = ScriptedBackend(scenario, frames=views)
     tree = tree_from_yaml(f"root:\n  subtree: {{file: {TREES / 'pack.yaml'}}}\n", tmp_path, backend)
     history = run_until_done(tree, backend)
     assert history[-1]["pack"] == "SUCCESS", tree.root.tip().feedback_message
-    assert any(tick.get("pack/flat-when-free/press-when-free") == "SUCCESS" for tick in history)
+    pressing = [tick.get("pack/flat-when-free/flat-free-loop/press-when-free") for tick in history]
+    assert sum(now == "SUCCESS" != before for before, now in zip(pressing, pressing[1:])) == presses
     calls = [call for call in backend.calls if call[0] != "capture"]
     clear_view = [motion(R), motion(L), gripper(L, "open"), motion(L)]
     end = len(GRASP + PLACE + RELEASE + CHANGE) * 2 - len(CHANGE) + len(clear_view)
     # press.yaml by Right (hover, approach, fix; Left leaves and resets again from home; Right
-    # holds, leaves), then Right back home
+    # holds, leaves), then Right back home; as often as the object stands up
     press = [gripper(R, "close"), motion(R), gripper(R, "close"), motion(R), gripper(R, "close"), motion(R),
              motion(L), gripper(L, "open"), motion(L), motion(R), motion(R)]
-    assert calls[end:] == press
-    assert backend.captures == 1 + 3 + 3 + 3 + 1 + 3
+    assert calls[end:] == press * presses
+    assert backend.captures == 1 + 3 + 3 + 3 + 1 + 3 * presses
     final = Blackboard.get("/history")[-1]
     assert abs(final.e - scenario.leo.width_m / 2) <= 0.25 * scenario.leo.width_m / 2
