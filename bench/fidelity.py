@@ -18,6 +18,11 @@ Printed, for each engine and model:
   how far it left the box. The paper's packed rods lie on their templates; a rod that does not
   rest there cannot be packed in that simulator. A material that relaxes (PEF and PUF, their
   catalog relaxing_fraction) is laid there linear-elastic too, to show what the relaxation does.
+- the rod laid on its template, as the camera sees it: each of REST_OBJECTS in REST_BOX cut
+  into each of LAID_SEGMENTS, LAID_S after it is laid: the similarity μ of its observed points
+  to the template (the paper's table; e* if it lay exactly there), its centre line's mean
+  distance from the template, and how high it rose. Segments much longer than the tightest
+  turn's radius are chords that cut into the next turn: the rod cannot lie there at all.
 - milliseconds per camera frame (capture(): render, noise, dropout), median of CAMERA_FRAMES.
   Target: <= 50 ms at 640 x 480.
 
@@ -46,10 +51,13 @@ from leobt.arms import Arm
 from leobt.backends.base import Backend, CommandState
 from leobt.backends.registry import create_backend
 from leobt.backends.sim.elastica import elastica_droop_m, small_droop_m
-from leobt.backends.sim.template_rest import rest_on_template
+from leobt.backends.sim.template_rest import measure_on_template, rest_on_template, template_scenario
 from leobt.catalog import LEO, parse_box, parse_object
+from leobt.geometry.shape_difference import ideal_shape_difference, similarity
+from leobt.geometry.template import spiral_template
 from leobt.geometry.pose import gripper_yaw
 from leobt.motion import through_waypoints
+from leobt.perception.pipeline import perceive
 from leobt.scenario import CameraSpec, Scenario
 
 CANTILEVER_M = 0.6
@@ -59,6 +67,8 @@ CAMERA_FRAMES = 10
 REST_OBJECTS = ("PEF-972", "PUF-972", "SCF-972")
 REST_BOX = "270x207x80"
 REST_AT_S = (3.0, 10.0, 30.0, 60.0)
+LAID_SEGMENTS = (20, 30)
+LAID_S = 0.02
 ARM_BASE_Y_M = 0.10
 """The fold's arm bases on the box's +y side: a rod laid straight along −y, as the first
 carry lays it, reaches past the −x wall to where the default placement puts the left base."""
@@ -309,6 +319,28 @@ def print_rest(engine: Engine) -> None:
                         break
 
 
+def print_laid(engine: Engine) -> None:
+    """Each of REST_OBJECTS laid on its template in REST_BOX, cut into each of LAID_SEGMENTS:
+    how the camera sees it LAID_S later (similarity μ) and where its centre line lies."""
+    box = parse_box(REST_BOX)
+    print(f"-- laid on the template in {REST_BOX}, seen {LAID_S:g} s later (mm; mu = e* if it lay there)")
+    print(f"   {'object':<10}{'segments':>9}{'mu':>8}{'e*':>7}{'line mean':>11}{'z max':>8}")
+    for name in REST_OBJECTS:
+        leo = parse_object(name)
+        template = spiral_template(box, leo)
+        for segments in LAID_SEGMENTS:
+            backend = create_backend(engine.backend, template_scenario(leo, box, engine.backend, {"segments": segments}))
+            try:
+                while backend.time() < LAID_S and backend.fault() is None:
+                    backend.step()
+                seen = similarity(perceive(backend.capture(), box).inside_points, template.points)
+                rest = measure_on_template(backend.true_centreline(), template.points, box, backend.time(), backend.fault())
+            finally:
+                backend.close()
+            print(f"   {name:<10}{segments:>9}{seen.mean * 1e3:>8.1f}{ideal_shape_difference(leo.section) * 1e3:>7.1f}"
+                  f"{rest.mean_m * 1e3:>11.1f}{rest.top_m * 1e3:>8.1f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--engine", choices=sorted(ENGINES), action="append")
@@ -341,6 +373,7 @@ def main() -> None:
                 row.setdefault(f"fold RTF, {arms} arms", {})[name] = f"{report.real_time_factor:.2f}"
                 row.setdefault(f"fold in the box, {arms} arms", {})[name] = f"{report.inside_share:.0%}"
         print_rest(engine)
+        print_laid(engine)
         camera = CameraSpec()
         milliseconds = camera_ms(engine)
         print(f"-- camera: {milliseconds:.1f} ms per {camera.width} x {camera.height} frame")

@@ -53,23 +53,25 @@ def rest_on_template(
     if list(at_s) != sorted(at_s):
         raise ValueError(f"the times to measure at must not decrease, got {list(at_s)}")
     scenario = template_scenario(leo, box, engine, options)
-    template = cKDTree(spiral_template(box, leo).points)
+    template = spiral_template(box, leo).points
     backend = create_backend(engine, scenario)
     rests = []
     try:
         for seconds in at_s:
             while backend.time() < seconds and backend.fault() is None:
                 backend.step()
-            rests.append(_measure(backend.true_centreline(), template, box, backend.time(), backend.fault()))
+            rests.append(measure_on_template(backend.true_centreline(), template, box, backend.time(), backend.fault()))
     finally:
         backend.close()
     return rests
 
 
-def _measure(nodes: np.ndarray, template: cKDTree, box: Box, time_s: float, fault: object) -> TemplateRest:
+def measure_on_template(nodes: np.ndarray, template_points: np.ndarray, box: Box, time_s: float, fault: object) -> TemplateRest:
+    """Where the centre line through ``nodes`` lies against the template (its points (M, 3)),
+    at ``time_s``, with the fault that stopped the stepping, if any."""
     line = np.concatenate([np.linspace(a, b, SAMPLES_PER_SEGMENT, endpoint=False) for a, b in zip(nodes[:-1], nodes[1:])]
                           + [nodes[-1:]])
-    distance = template.query(line)[0]
+    distance = cKDTree(template_points).query(line)[0]
     return TemplateRest(simulated_s=time_s, mean_m=float(distance.mean()), max_m=float(distance.max()),
                         top_m=float(line[:, 2].max()), outside_m=box.outside_m(line),
                         fault=str(fault) if fault is not None else "")
