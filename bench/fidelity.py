@@ -53,9 +53,9 @@ from leobt.backends.registry import create_backend
 from leobt.backends.sim.elastica import elastica_droop_m, small_droop_m
 from leobt.backends.sim.template_rest import measure_on_template, rest_on_template, template_scenario
 from leobt.catalog import LEO, parse_box, parse_object
+from leobt.geometry.pose import gripper_yaw
 from leobt.geometry.shape_difference import ideal_shape_difference, similarity
 from leobt.geometry.template import spiral_template
-from leobt.geometry.pose import gripper_yaw
 from leobt.motion import through_waypoints
 from leobt.perception.pipeline import perceive
 from leobt.scenario import CameraSpec, Scenario

@@ -11,11 +11,11 @@ doc: >
   back to x(t0) (Reset, "needed to visually observe the object") and a last observation,
   with nothing occluding the box, gives the final e. Part of the object may stand up only once
   the assistant's press is lifted (PEF-600 in 270x207x80: a straight tail against the +x wall
-  bows up 49 mm): if that look finds it raised, the active arm presses once more and the look
-  after that press gives the final e. Those presses repeat (up to three) until no place
-  stands more than 2 mm above its layer: an end springing back as its jaws open lifts the
-  outer turns 5-8 mm, wedged between the wall and the next turn, and each lifted millimetre
-  adds to e (PEF-972 in 270x207x80: e 23.5 mm after one press, 19.7 after three).
+  bows up 49 mm): while the look finds it raised more than 2 mm, the active arm presses and
+  looks again, up to three times, and the last look gives the final e. An end springing back
+  as its jaws open lifts the outer turns 5-8 mm, wedged between the wall and the next turn,
+  and each lifted millimetre adds to e (PEF-972 in 270x207x80: e 23.5 mm after one press,
+  19.7 after three).
 defaults:
   delta_h_m: 0.08     # Δh, Hover's height above a reference
   delta_f_m: 0.012    # Δf, Fix's height above the centre line z* (a PEF-38 rod's top is at 0.019)
