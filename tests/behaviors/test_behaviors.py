@@ -3,6 +3,7 @@ ScriptedBackend: the movements come in the paper's order (section "High-Level Be
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -69,6 +70,28 @@ def test_grasp_place_release_are_the_papers_movements_in_order(scenario, tmp_pat
     assert (left.x, left.y, left.z) == pytest.approx((planned.placing.x, planned.placing.y, backend.home_pose(L).z))
     assert right.as_array()[:3] == pytest.approx(planned.fixing.position - [0.0, 0.0, 0.006])
     assert backend.gripper_closed(R) and not backend.gripper_closed(L)
+
+
+@pytest.mark.parametrize("is_end, carry_m", [(False, 0.13), (True, 0.08)])
+def test_place_carries_a_tail_higher_than_the_end(scenario, tmp_path, planned, is_end, carry_m):
+    """place.yaml's Hover to p^L: 0.13 m above the template while a tail hangs beyond the
+    jaws (it droops below them), the trees' 0.08 m when the cycle places the object's end."""
+    Blackboard.set("/refs", dataclasses.replace(planned, is_end=is_end))
+    backend = ScriptedBackend(scenario)
+    ends = []
+    start_motion = backend.start_motion
+
+    def recording(arm, trajectory):
+        ends.append(trajectory.sample(trajectory.duration).position)
+        start_motion(arm, trajectory)
+
+    backend.start_motion = recording
+    history = run_until_done(tree_from_yaml(cycle_tree("place.yaml"), tmp_path, backend), backend)
+    assert history[-1]["cycle"] == "SUCCESS"
+    assert backend.calls == PLACE
+    hover, approach = ends
+    assert hover[:2] == pytest.approx(approach[:2]) and approach[2] == pytest.approx(planned.placing.z)
+    assert hover[2] - approach[2] == pytest.approx(carry_m)
 
 
 def test_grasp_ends_holding_the_object_at_the_initial_height(scenario, tmp_path, planned):
