@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from py_trees.blackboard import Blackboard
-from scripted_backend import ScriptedBackend
+from scripted_backend import Outcome, ScriptedBackend
 from ticking import run_until_done, tree_from_yaml
 
 from leobt.arms import Arm
@@ -92,6 +92,19 @@ def test_place_carries_a_tail_higher_than_the_end(scenario, tmp_path, planned, i
     hover, approach = ends
     assert hover[:2] == pytest.approx(approach[:2]) and approach[2] == pytest.approx(planned.placing.z)
     assert hover[2] - approach[2] == pytest.approx(carry_m)
+
+
+@pytest.mark.parametrize("is_end", [False, True])
+def test_a_carry_that_fails_fails_the_place_without_trying_the_other_height(scenario, tmp_path, planned, is_end):
+    """place.yaml's carry is an if-then-else, not a fallback: the Hover's failure (a protective
+    stop) ends the place; the other branch's Hover never starts."""
+    Blackboard.set("/refs", dataclasses.replace(planned, is_end=is_end))
+    backend = ScriptedBackend(scenario)
+    backend.then(L, Outcome())  # the Close
+    backend.then(L, Outcome(steps=3, fail="protective stop"))  # the Hover
+    history = run_until_done(tree_from_yaml(cycle_tree("place.yaml"), tmp_path, backend), backend)
+    assert history[-1]["cycle"] == "FAILURE"
+    assert backend.calls == [gripper(L, "close"), motion(L)]
 
 
 def test_grasp_ends_holding_the_object_at_the_initial_height(scenario, tmp_path, planned):
