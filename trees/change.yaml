@@ -14,7 +14,7 @@ root:
       - swap_roles
       - retry:
           name: look-again
-          attempts: 8
+          attempts: 16
           child:
             sequence:
               name: still-look-again

@@ -37,13 +37,33 @@ root:
               name: cycle
               children:
                 - next_cycle: {max_cycles: 6}
-                - plan_references: {placing_offset_m: 0.05, fixing_distance_m: 0.10, clear_packed_turns: true, overbend_end: true}
-                - subtree: {file: grasp.yaml}
+                - recover:
+                    name: grasp-tries
+                    attempts: 3
+                    children:
+                      - sequence:
+                          name: plan-and-grasp
+                          children:
+                            - plan_references: {placing_offset_m: 0.05, fixing_distance_m: 0.10, clear_packed_turns: true, overbend_end: true}
+                            - subtree: {file: grasp.yaml}
+                      - sequence:
+                          name: look-again
+                          children:  # a missed grasp: out of the camera's view, and see where the object is now
+                            - movement: {arm: active, gripper: open, primitive: reset}
+                            - retry:
+                                name: look-before-regrasp
+                                attempts: 16
+                                child:
+                                  sequence:
+                                    name: still-before-regrasp
+                                    children:
+                                      - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
+                                      - observe: {history: replace}
                 - subtree: {file: place.yaml}
                 - subtree: {file: release.yaml}
                 - retry:
                     name: look
-                    attempts: 8
+                    attempts: 16
                     child:
                       sequence:
                         name: still-look

@@ -16,11 +16,14 @@ from leobt.geometry.reference_points import ReferenceParameters, fixing_from_hel
 
 class PlanReferences(Leaf):
     """/refs from the hybrid /model (P*, its split s and P^O), the /active arm and the last
-    cycle's /refs (each cycle's p^L advances from the previous one)."""
+    cycle's /refs (each cycle's p^L advances from the previous one). Planned again within the
+    same /cycle (a grasp retried after a new look), p^L advances from the same earlier cycle's
+    p^L, not from the one this cycle planned first."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {
         "/model": Access.READ,
         "/active": Access.READ,
+        "/cycle": Access.READ,
         "/refs": Access.WRITE,
     }
 
@@ -49,6 +52,7 @@ class PlanReferences(Leaf):
             fixing_reach_m=fixing_reach_m, jaw_spare_m=jaw_spare_m, clear_packed_turns=clear_packed_turns,
             overbend_end=overbend_end,
         )
+        self._advanced_from: tuple[int, int | None] | None = None  # (cycle, the p^L index it advances from)
 
     def room_for_both(self) -> ReferenceParameters:
         """The parameters with δ_f at least two gripper radii: the paper's 100 mm is for 38 mm
@@ -63,14 +67,25 @@ class PlanReferences(Leaf):
     def update(self) -> Status:
         try:
             model, active = self.read("/model"), self.read("/active")
-            previous = self.read_optional("/refs")
-            previous_k = previous.k if previous is not None else None
+            previous_k = self._previous_k(self.read_optional("/cycle"))
             refs = reference_points(model.template, model.s, model.skeleton, active, self.room_for_both(), previous_k)
         except (LeobtError, ValueError) as error:
             return self.fail(f"reference points: {error}")
         self.write("/refs", refs)
         end = ", the object's end" if refs.is_end else ""
         return self.succeed(f"{active.value}: p^L = p*_{refs.k + 1}{end}, p^F = p*_{refs.f + 1}, grasp at {refs.grasping}")
+
+    def _previous_k(self, cycle: int | None) -> int | None:
+        """The p^L index this cycle advances from: the last /refs, unless this /cycle already
+        planned (then the one its first plan advanced from); a tree that counts no cycles
+        always advances from the last /refs."""
+        if cycle is not None and self._advanced_from is not None and self._advanced_from[0] == cycle:
+            return self._advanced_from[1]
+        previous = self.read_optional("/refs")
+        previous_k = previous.k if previous is not None else None
+        if cycle is not None:
+            self._advanced_from = (int(cycle), previous_k)
+        return previous_k
 
 
 class FixAtHeld(Leaf):

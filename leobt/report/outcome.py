@@ -19,6 +19,7 @@ from py_trees.common import Status
 from scipy.spatial import cKDTree
 
 from leobt.backends.base import Backend, Capability
+from leobt.behaviors.failure import failure_path
 from leobt.geometry.shape_difference import ideal_shape_difference, similarity
 from leobt.report.plots import plot_final, plot_shape_difference
 
@@ -95,14 +96,8 @@ class Outcome:
 
 def _failure_reason(root: py_trees.behaviour.Behaviour) -> str:
     """Follow the failed children down from the root to the node whose failure ended the run."""
-    node, path = root, [root.name]
-    while node.children:
-        failed = [child for child in node.children if child.status == Status.FAILURE]
-        if not failed:
-            break
-        node = failed[-1]
-        path.append(node.name)
-    return f"{'/'.join(path)}: {node.feedback_message}" if node.feedback_message else "/".join(path)
+    path, message = failure_path(root)
+    return f"{'/'.join(path)}: {message}" if message else "/".join(path)
 
 
 def _mm(value: float) -> float | None:

@@ -17,7 +17,7 @@ class ProgressState:
     time_s: float
     cycle: int
     active: str
-    running: str  # the running behavior's path below the root, e.g. "cycles/cycle/grasp/hover-grasp/hover"
+    running: str  # the running behavior's path below the root, e.g. "cycles/cycle/grasp-tries/plan-and-grasp/grasp/hover-grasp/hover"
     e_mm: float
     e_star_mm: float
 

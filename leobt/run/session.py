@@ -58,7 +58,7 @@ class RunResult:
 
 
 def _running_path(root: py_trees.behaviour.Behaviour) -> str:
-    """The deepest running node's path below the root, e.g. 'cycles/cycle/grasp/hover-grasp/hover'."""
+    """The deepest running node's path below the root, e.g. 'cycles/cycle/grasp-tries/plan-and-grasp/grasp/hover-grasp/hover'."""
     tip = root.tip()
     names = []
     while tip is not None and tip is not root:

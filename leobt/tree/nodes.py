@@ -18,6 +18,7 @@ from leobt.behaviors.hold import HoldForSet
 from leobt.behaviors.loop import LoopUntil
 from leobt.behaviors.motion import Approach, Fix, Hover, Leave, Reset
 from leobt.behaviors.observe import BuildTemplate, ObjectAtRest, Observe
+from leobt.behaviors.recover import Recover
 from leobt.behaviors.references import FixAtHeld, PlanReferences
 from leobt.behaviors.roles import ActiveIsNearest, ChooseActiveArm, SwapRoles
 from leobt.behaviors.settle import ObjectLiesFlat, PlanPress
@@ -115,6 +116,20 @@ register(NodeType(
     ),
     _build_parallel,
     rules=_parallel_rules,
+))
+def _recover_rules(params: Mapping[str, Any], child_names: list[str]) -> list[str]:
+    if len(child_names) != 2:
+        return [f"recover needs two children, the attempt and its recovery, not {len(child_names)}"]
+    return []
+
+
+register(NodeType(
+    "recover", "composite",
+    "Children [attempt, recovery]: run the attempt; after each failure run the recovery, then the attempt again; "
+    "FAILURE when the recovery fails or after `attempts` failed tries (with the last try's reason).",
+    (Param("attempts", "integer", "how many tries of the attempt, the first included", 3, minimum=1, maximum=1000),),
+    lambda spec, children: Recover(name=spec.name, attempt=children[0], recovery=children[1], attempts=spec.params["attempts"]),
+    rules=_recover_rules,
 ))
 register(NodeType(
     "retry", "decorator", "Re-run a failing child: FAILURE only after `attempts` failures.",

@@ -205,3 +205,28 @@ def test_pack_presses_again_while_the_free_object_stands_up(scenario, tmp_path, 
     assert backend.captures == 1 + 3 + 3 + 3 + 1 + 3 * presses
     final = Blackboard.get("/history")[-1]
     assert abs(final.e - scenario.leo.width_m / 2) <= 0.25 * scenario.leo.width_m / 2
+
+
+class MissesFirstGrasp(ScriptedBackend):
+    """The first Close of the left gripper catches nothing (the object moved since the look)."""
+
+    def start_gripper(self, arm: Arm, close: bool) -> None:
+        closes = sum(1 for name, a, detail in self.calls if name == "start_gripper" and a is L and detail == "close")
+        self.object_between_jaws[L] = not (arm is L and close and closes == 0)
+        super().start_gripper(arm, close)
+
+
+def test_pack_resets_looks_again_and_grasps_again_after_a_missed_grasp(scenario, tmp_path):
+    views = frames(scenario)
+    views = views[:1] + views[:1] * 3 + views[1:]  # the look after the miss sees the rod where it was
+    backend = MissesFirstGrasp(scenario, frames=views)
+    tree = tree_from_yaml(f"root:\n  subtree: {{file: {TREES / 'pack.yaml'}}}\n", tmp_path, backend)
+    history = run_until_done(tree, backend)
+    assert history[-1]["pack"] == "SUCCESS", tree.root.tip().feedback_message
+    calls = [call for call in backend.calls if call[0] != "capture"]
+    missed = GRASP[:-1]  # the Close catches nothing: no Leave
+    reset = [gripper(L, "open"), motion(L)]
+    assert calls[:len(missed + reset + GRASP + PLACE)] == missed + reset + GRASP + PLACE
+    assert backend.captures == 1 + 3 + 3 + 3 + 3 + 1  # the look again: two at-rest frames and the observation
+    assert Blackboard.get("/cycle") == 2  # a try again is not a cycle
+    assert [tick.get("pack/cycles/cycle/grasp-tries") for tick in history].count("FAILURE") == 0

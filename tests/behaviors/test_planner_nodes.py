@@ -152,3 +152,23 @@ def test_the_skeleton_shift_is_the_move_of_the_whole_line_not_of_its_ends():
     longer = np.vstack([line, [[0.06, 0.0, 0.019]]])  # the second frame sees 20 mm more of its end
     assert skeleton_shift(line, longer) < 0.001  # the mean distance would read 3.3 mm
     assert skeleton_shift(line[:0], line[:0]) == 0.0 and skeleton_shift(line, line[:1]) == float("inf")
+
+
+def test_planning_again_in_the_same_cycle_advances_from_the_same_earlier_cycle(scenario, tmp_path):
+    """A grasp retried after a new look plans again: p^L must not advance past this cycle's
+    own first plan (PEF-972's first cycle would go from p*_29 to p*_64)."""
+    template = spiral_template(scenario.box, scenario.leo)
+    skeleton = scenario.start_centreline(60)
+    perception = Perception(True, "", skeleton=skeleton, outside_points=skeleton)
+    Blackboard.set("/model", HybridModel.build(perception, template))
+    Blackboard.set("/active", Arm.LEFT)
+    backend = ScriptedBackend(scenario)
+    tree = tree_from_yaml("root:\n  plan_references: {placing_offset_m: 0.05}\n", tmp_path, backend)
+    placed = []
+    for cycle in (1, 1, 2):
+        Blackboard.set("/cycle", cycle)
+        run_ticks(tree, backend, 1)
+        assert tree.root.status.name == "SUCCESS"
+        placed.append(Blackboard.get("/refs").k)
+    assert placed[0] == placed[1]
+    assert placed[2] > placed[1] + 20  # the next cycle advances from this one's p^L

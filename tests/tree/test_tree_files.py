@@ -42,7 +42,11 @@ def test_pack_is_the_papers_loop_over_the_four_behaviors():
     loop = spec.node("pack/cycles")
     assert loop.type == "loop_until" and loop.children[0].type == "nothing_outside_box"
     cycle = [child.name for child in spec.node("pack/cycles/cycle").children]
-    assert cycle[2:5] == ["grasp", "place", "release"]
+    assert cycle[1:4] == ["grasp-tries", "place", "release"]
+    tries = spec.node("pack/cycles/cycle/grasp-tries")  # a missed grasp: reset, look again, try again
+    assert tries.type == "recover" and [child.name for child in tries.children] == ["plan-and-grasp", "look-again"]
+    assert [child.name for child in spec.node("pack/cycles/cycle/grasp-tries/plan-and-grasp").children] == [
+        "plan_references", "grasp"]
     assert [node.subtree.name for node in spec.walk() if node.subtree] == [
         "grasp.yaml", "place.yaml", "release.yaml", "change.yaml", "press.yaml", "press.yaml"]  # the last: flat-when-free
     assert spec.root.children[-1].type == "e_converged"
@@ -54,12 +58,12 @@ def test_a_backend_without_a_camera_is_refused_naming_the_node():
     with pytest.raises(CapabilityError) as caught:
         check_capabilities(spec, {Capability.MOTION, Capability.GRIPPER}, "backend 'blind'")
     lines = str(caught.value).splitlines()
-    # the six observe nodes (first look, each cycle's look, the look again after a change, the
-    # look after a last press, final look, the look after a press when free) and the four
-    # looks' object_at_rest
-    assert len(lines) == 10
+    # the seven observe nodes (first look, the look before a grasp is tried again, each cycle's
+    # look, the look again after a change, the look after a last press, final look, the look
+    # after a press when free) and the five looks' object_at_rest
+    assert len(lines) == 12
     assert all(("observe" in line or "object_at_rest" in line) and "needs camera, which backend 'blind' lacks" in line for line in lines)
-    assert sum("pack.yaml:" in line for line in lines) == 8 and sum("change.yaml:" in line for line in lines) == 2
+    assert sum("pack.yaml:" in line for line in lines) == 10 and sum("change.yaml:" in line for line in lines) == 2
 
 
 def test_the_schema_refuses_what_the_loader_refuses():
