@@ -81,9 +81,11 @@ def test_replay_draws_the_tree_at_a_tick(scenario, tmp_path, scripted_registered
 
 
 def failing(scenario, gui=False, frames=()):
-    """A scripted cell whose Left arm's first command ends in a protective stop."""
+    """A scripted cell whose Left arm stops in a protective stop at its first command and stays
+    stopped (every later command fails too: a grasp tried again after a reset cannot move it)."""
     backend = ScriptedBackend(scenario, frames=list(frames), capabilities=NO_TRUTH)
-    backend.then(Arm.LEFT, Outcome(steps=2, fail="protective stop"))
+    for _ in range(20):
+        backend.then(Arm.LEFT, Outcome(steps=2, fail="protective stop"))
     return backend
 
 

@@ -44,6 +44,7 @@ from leobt.backends.mujoco.options import MuJoCoOptions, options_from_mapping
 from leobt.backends.mujoco.ur3 import COUPLING_M, UR3Arms
 from leobt.backends.registry import BackendError
 from leobt.backends.sim import guards
+from leobt.backends.sim.guards import GRIPPER_PENETRATION_M
 from leobt.backends.sim.jaws import enclosed_segments
 from leobt.backends.sim.rod import RodDiscretization
 from leobt.backends.sim.relaxation import RelaxingRests, StressRelaxation
@@ -54,8 +55,6 @@ from leobt.motion.trajectory import Trajectory
 from leobt.perception.frame import DepthFrame
 from leobt.scenario import Scenario, with_seed
 
-GRIPPER_PENETRATION_M = 0.003
-"""How deep a finger or palm may go into the table or a wall before it counts as a collision."""
 _INSTABILITY_WARNINGS = {
     mujoco.mjtWarning.mjWARN_BADQPOS: "position",
     mujoco.mjtWarning.mjWARN_BADQVEL: "velocity",

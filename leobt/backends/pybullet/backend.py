@@ -38,7 +38,7 @@ from leobt.backends.pybullet.ur3_arm import UR3Arm
 from leobt.backends.registry import BackendError
 from leobt.backends.sim import guards
 from leobt.backends.sim.depth_noise import noisy_depth
-from leobt.backends.sim.guards import mm_text
+from leobt.backends.sim.guards import GRIPPER_PENETRATION_M, mm_text
 from leobt.backends.sim.jaws import enclosed_segments
 from leobt.backends.sim.rod import RodDiscretization
 from leobt.backends.sim.relaxation import StressRelaxation
@@ -386,16 +386,23 @@ class PyBulletBackend:
         return message or self._check_collisions()
 
     def _check_collisions(self) -> str | None:
-        """An arm (its gripper) touching the table, a wall or the other arm."""
+        """An arm (its gripper) driven into the table, a wall or the other arm by more than
+        GRIPPER_PENETRATION_M, as MuJoCo's check: how deep it is in, plus how far beyond the
+        contact its drive's target lies (the drive holds it on the surface, with a force
+        that grows with that distance, where MuJoCo's stiffer drive pushes it in)."""
         obstacles = {self.table: "the table", **{body: f"the box's {slab.name}" for body, slab in zip(self.wall_bodies, self.walls)}}
         arms = list(self._arms.items())
         for arm, state in arms:
             others = {**obstacles, **{s.gripper.body: f"the {a.value} gripper" for a, s in arms if a is not arm}}
             others.update({ur.body: f"the {a.value} UR3" for a, ur in self._ur3.items() if a is not arm})
+            behind = np.asarray(state.commanded[:3]) - state.gripper.pose().position
             for body, what in others.items():
                 for contact in p.getContactPoints(state.gripper.body, body, physicsClientId=self.client):
-                    if contact[8] < 0.0 or contact[9] > 0.0:  # touching: penetrating or pushing
-                        return f"the {arm.value} gripper collided with {what} at {mm_text(contact[5])}"
+                    if contact[8] >= 0.0 and contact[9] <= 0.0:
+                        continue  # within the contact margin, not touching
+                    depth = -contact[8] + max(0.0, -float(np.dot(behind, contact[7])))  # normal: towards the gripper
+                    if depth > GRIPPER_PENETRATION_M:
+                        return f"the {arm.value} gripper was driven {depth * 1e3:.1f} mm into {what} at {mm_text(contact[5])}"
             if arm in self._ur3:
                 message = self._ur3[arm].collision(others, self.table)
                 if message:

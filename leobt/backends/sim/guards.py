@@ -10,6 +10,8 @@ engine gives them, and returns a message saying what happened and where, or None
   finer than the radius, so a thin wall cannot slip between two samples. Within one radius of
   either end the object's surface is taken as a rounded cap (radius sqrt(r² − (r − e)²) at a
   distance e from the end), so a rod end standing close to a wall is not read as inside it.
+
+A gripper is checked by each engine against the same tolerance, ``GRIPPER_PENETRATION_M``.
 """
 
 from __future__ import annotations
@@ -21,6 +23,10 @@ import numpy as np
 
 from leobt.catalog import Box
 from leobt.scenario import TableSpec
+
+GRIPPER_PENETRATION_M = 0.003
+"""How far a gripper may be driven into the table, a wall or the other gripper before it counts
+as a collision: a light touch (closed jaws pressing a rod on the floor graze it) is not one."""
 
 
 @dataclass(frozen=True)

@@ -79,7 +79,22 @@ def test_a_gripper_driven_into_the_table(make_backend):
     backend.start_motion(Arm.LEFT, point_to_point(backend.pose(Arm.LEFT).as_array(), np.array([-0.3, 0.2, -0.03, 0.0])))
     status = finish(backend, Arm.LEFT)
     assert status.state is CommandState.FAILED
-    assert "left gripper collided with the table" in status.reason
+    assert "left gripper was driven" in status.reason and "into the table" in status.reason
+
+
+@pytest.mark.parametrize(("below_m", "faults"), [(0.001, False), (0.008, True)])
+def test_a_gripper_grazing_the_table_is_no_collision(make_backend, below_m, faults):
+    """Closed jaws pressing a rod on the floor graze it: within GRIPPER_PENETRATION_M (3 mm,
+    as on MuJoCo) a touch is no fault; driven 8 mm beyond the surface it is one."""
+    backend = make_backend()
+    tool_z = backend.geometry.jaws.reach_below_m - below_m  # the fingertips below_m under the table top
+    assert move(backend, Arm.LEFT, [-0.3, 0.2, 0.05, 0.0]).state is CommandState.SUCCEEDED
+    backend.start_motion(Arm.LEFT, point_to_point(backend.pose(Arm.LEFT).as_array(), np.array([-0.3, 0.2, tool_z, 0.0])))
+    status = finish(backend, Arm.LEFT)
+    for _ in range(30):  # and held there
+        backend.step()
+    assert (backend.fault() is not None) == faults, backend.fault()
+    assert (status.state is CommandState.FAILED) == faults
 
 
 def test_after_a_fault_every_command_fails_with_it(make_backend):
