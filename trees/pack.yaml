@@ -5,7 +5,9 @@ doc: >
   shape difference e has converged to e* = d_O/2. Each cycle ends with the observation that
   starts the next one (the paper measures e at the beginning of every loop), once two frames
   0.5 s apart agree that the object is at rest (a stiff tail still creeping after the release
-  would be grasped where it was seen). When nothing is
+  would be grasped where it was seen). A grasp that closes on nothing (a tail still sagging
+  or swinging since the look) is tried again, up to three times: the arm goes back out of the
+  camera's view, the object is seen again once at rest, and the references are planned anew. When nothing is
   left outside but part of the packed object stands above its layer, the active arm presses
   it down and holds it while the assistant lets go and resets (press.yaml); then both arms go
   back to x(t0) (Reset, "needed to visually observe the object") and a last observation,

@@ -1,12 +1,14 @@
 """``leobt replay DIR/trace.jsonl [--tick N] -o FILE.svg``: the tree coloured as it was at a tick.
 
 Without ``--tick`` the diagram shows the first tick at which a node failed: where a failed run
-usually begins to go wrong. The failing node and its message are printed too.
+usually begins to go wrong. The failing node and its message are printed too, and, when a
+later failure ended the run (the first was recovered from), that one as well.
 """
 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from pathlib import Path
 
 from leobt.errors import LeobtError
@@ -16,11 +18,8 @@ from leobt.tree.registry import registry
 from leobt.tree.render import to_ascii, write_diagram
 from leobt.tree.spec import TreeSpec
 
-def first_real_failure(trace: Trace, spec: TreeSpec) -> TraceEvent | None:
-    """The first failed action; conditions fail as part of the control flow (a loop's "not yet").
-
-    A run that failed without a failed action (e.g. e did not converge) shows its first failure.
-    """
+def _action_test(spec: TreeSpec) -> Callable[[str], bool]:
+    """Whether a traced path is an action; conditions fail as part of the control flow (a loop's "not yet")."""
     kinds = {node.path: registry()[node.type].kind for node in spec.walk()}
 
     def is_action(path: str) -> bool:
@@ -28,7 +27,26 @@ def first_real_failure(trace: Trace, spec: TreeSpec) -> TraceEvent | None:
             return kinds[path] == "action"
         return path.rsplit("/", 1)[0] in kinds  # a movement's gripper or end-effector primitive
 
-    return trace.first_failure(is_action) or trace.first_failure()
+    return is_action
+
+
+def first_real_failure(trace: Trace, spec: TreeSpec) -> TraceEvent | None:
+    """The first failed action. A run that failed without a failed action (e.g. e did not
+    converge) shows its first failure."""
+    return trace.first_failure(_action_test(spec)) or trace.first_failure()
+
+
+def ending_failure(trace: Trace, spec: TreeSpec) -> TraceEvent | None:
+    """In a failed run, the last failed action: the one that ended it (an earlier failure may
+    have been recovered from, as a missed grasp tried again); None if the run did not fail."""
+    if not trace.events or trace.events[-1].status != "FAILURE" or "/" in trace.events[-1].node:
+        return None
+    is_action = _action_test(spec)
+    last = trace.last_failure(is_action)
+    if last is None:
+        return None
+    # a movement fails with its primitive, which the trace records first, with the message
+    return trace.first_failure(lambda path: path == last.node or path.startswith(last.node + "/"), since=last.tick)
 
 
 HELP = "draw a run's tree with each node coloured by its status at a tick (default: the first failure)"
@@ -67,6 +85,10 @@ def run(args: argparse.Namespace) -> int:
     print(f"tick {tick} (t = {at:.3f} s) of {trace.last_tick}")
     if failure is not None and failure.tick <= tick:
         print(f"first failure: tick {failure.tick}, t = {failure.time_s:.3f} s, {failure.node}: {failure.message}")
+    ending = ending_failure(trace, spec)
+    if ending is not None and ending != failure:
+        print(f"the run ended with: tick {ending.tick}, t = {ending.time_s:.3f} s, {ending.node}: {ending.message} "
+              f"(--tick {ending.tick} shows the tree then)")
     elif failure is None:
         print("no node failed in this run")
     if args.ascii:

@@ -92,9 +92,14 @@ class Trace:
         """Each node's last feedback message up to the given tick."""
         return {e.node: e.message for e in self.events if e.tick <= tick and e.message}
 
-    def first_failure(self, counts: Callable[[str], bool] = lambda node: True) -> TraceEvent | None:
-        """The first FAILURE of a node that ``counts`` (by its path): where a run went wrong."""
-        return next((e for e in self.events if e.status == "FAILURE" and counts(e.node)), None)
+    def first_failure(self, counts: Callable[[str], bool] = lambda node: True, since: int = 0) -> TraceEvent | None:
+        """The first FAILURE (from tick ``since``) of a node that ``counts`` (by its path): where a run went wrong."""
+        return next((e for e in self.events if e.tick >= since and e.status == "FAILURE" and counts(e.node)), None)
+
+    def last_failure(self, counts: Callable[[str], bool] = lambda node: True) -> TraceEvent | None:
+        """The last FAILURE of a node that ``counts``: in a failed run, the one that ended it
+        (earlier ones may have been tried again and recovered from)."""
+        return next((e for e in reversed(self.events) if e.status == "FAILURE" and counts(e.node)), None)
 
     @property
     def last_tick(self) -> int:

@@ -55,13 +55,19 @@ def test_with_nothing_outside_the_active_arm_stays(scenario, tmp_path):
     assert Blackboard.get("/nearest") is Arm.RIGHT
 
 
-@pytest.mark.parametrize("active", [Arm.LEFT, Arm.RIGHT])
-def test_placing_point_is_delta_l_from_the_j_axis_on_the_active_side(scenario, tmp_path, active):
+def observe_the_start(scenario, active: Arm):
+    """/model from the rod straight beside the box (its start), /active; the template."""
     template = spiral_template(scenario.box, scenario.leo)
     skeleton = scenario.start_centreline(60)
     perception = Perception(True, "", skeleton=skeleton, outside_points=skeleton)
     Blackboard.set("/model", HybridModel.build(perception, template))
     Blackboard.set("/active", active)
+    return template
+
+
+@pytest.mark.parametrize("active", [Arm.LEFT, Arm.RIGHT])
+def test_placing_point_is_delta_l_from_the_j_axis_on_the_active_side(scenario, tmp_path, active):
+    template = observe_the_start(scenario, active)
     status, _ = tick_once("plan_references: {placing_offset_m: 0.05}", tmp_path, ScriptedBackend(scenario))
     assert status == "SUCCESS"
     refs = Blackboard.get("/refs")
@@ -72,11 +78,7 @@ def test_placing_point_is_delta_l_from_the_j_axis_on_the_active_side(scenario, t
 
 def test_wide_grippers_get_at_least_two_radii_between_p_l_and_p_f(scenario, tmp_path):
     """NL-600's palms are 82 mm in radius: the paper's δ_f = 100 mm would put them together."""
-    template = spiral_template(scenario.box, scenario.leo)
-    skeleton = scenario.start_centreline(60)
-    perception = Perception(True, "", skeleton=skeleton, outside_points=skeleton)
-    Blackboard.set("/model", HybridModel.build(perception, template))
-    Blackboard.set("/active", Arm.LEFT)
+    template = observe_the_start(scenario, Arm.LEFT)
     backend = ScriptedBackend(scenario)
     backend.gripper_size_m = (0.082, 0.17)
     status, _ = tick_once("plan_references: {fixing_distance_m: 0.10}", tmp_path, backend)
@@ -157,11 +159,7 @@ def test_the_skeleton_shift_is_the_move_of_the_whole_line_not_of_its_ends():
 def test_planning_again_in_the_same_cycle_advances_from_the_same_earlier_cycle(scenario, tmp_path):
     """A grasp retried after a new look plans again: p^L must not advance past this cycle's
     own first plan (PEF-972's first cycle would go from p*_29 to p*_64)."""
-    template = spiral_template(scenario.box, scenario.leo)
-    skeleton = scenario.start_centreline(60)
-    perception = Perception(True, "", skeleton=skeleton, outside_points=skeleton)
-    Blackboard.set("/model", HybridModel.build(perception, template))
-    Blackboard.set("/active", Arm.LEFT)
+    observe_the_start(scenario, Arm.LEFT)
     backend = ScriptedBackend(scenario)
     tree = tree_from_yaml("root:\n  plan_references: {placing_offset_m: 0.05}\n", tmp_path, backend)
     placed = []

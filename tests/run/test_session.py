@@ -99,6 +99,10 @@ def test_a_failed_action_fails_the_run_and_replay_shows_it(scenario, tmp_path, c
     assert main(["replay", str(tmp_path / "trace.jsonl"), "-o", str(tmp_path / "failure.png")]) == 0
     out = capsys.readouterr().out
     assert "first failure" in out and "protective stop" in out
+    # the grasp's Hover failed first; its recovery's Reset, failing too, ended the run
+    first = next(line for line in out.splitlines() if line.startswith("first failure"))
+    ending = next(line for line in out.splitlines() if line.startswith("the run ended with"))
+    assert "hover-grasp" in first and "grasp-tries/look-again/reset" in ending and "protective stop" in ending
     assert (tmp_path / "failure.png").read_bytes()[:4] == b"\x89PNG"
 
 
