@@ -54,8 +54,7 @@ class Recover(py_trees.composites.Composite):
             self.stop(Status.SUCCESS)
         else:
             self.failures += 1
-            path, message = failure_path(self.attempt)
-            why = f"{'/'.join(path)}: {message}"
+            why = _why(self.attempt)
             if self.failures >= self.attempts:
                 self.feedback_message = f"failed {self.failures} of {self.attempts} tries: {why}"
                 self.stop(Status.FAILURE)
@@ -71,7 +70,7 @@ class Recover(py_trees.composites.Composite):
             self.status = Status.RUNNING
         elif self.recovery.status == Status.FAILURE:
             self.attempt.stop(Status.INVALID)  # the report follows the recovery's failure, not the try before it
-            self.feedback_message = f"the recovery after try {self.failures} failed: {self.recovery.feedback_message}"
+            self.feedback_message = f"the recovery after try {self.failures} failed: {_why(self.recovery)}"
             self.stop(Status.FAILURE)
         else:
             self.attempt.stop(Status.INVALID)
@@ -79,3 +78,9 @@ class Recover(py_trees.composites.Composite):
             self.current_child = self.attempt
             self.status = Status.RUNNING
         yield self
+
+
+def _why(child: py_trees.behaviour.Behaviour) -> str:
+    """The failed child's path down to the node that failed, and that node's message."""
+    path, message = failure_path(child)
+    return f"{'/'.join(path)}: {message}"

@@ -83,14 +83,14 @@ def run(args: argparse.Namespace) -> int:
         raise LeobtError(f"{tree_file} changed since the run: the trace names nodes it lacks ({', '.join(unknown[:3])})")
     at = next((e.time_s for e in trace.events if e.tick >= tick), 0.0)
     print(f"tick {tick} (t = {at:.3f} s) of {trace.last_tick}")
-    if failure is not None and failure.tick <= tick:
+    if failure is None:
+        print("no node failed in this run")
+    elif failure.tick <= tick:
         print(f"first failure: tick {failure.tick}, t = {failure.time_s:.3f} s, {failure.node}: {failure.message}")
     ending = ending_failure(trace, spec)
     if ending is not None and ending != failure:
         print(f"the run ended with: tick {ending.tick}, t = {ending.time_s:.3f} s, {ending.node}: {ending.message} "
               f"(--tick {ending.tick} shows the tree then)")
-    elif failure is None:
-        print("no node failed in this run")
     if args.ascii:
         print(to_ascii(spec, collapse=args.collapse, statuses=statuses))
     if args.output is not None:
