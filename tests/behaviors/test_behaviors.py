@@ -229,4 +229,5 @@ def test_pack_resets_looks_again_and_grasps_again_after_a_missed_grasp(scenario,
     assert calls[:len(missed + reset + GRASP + PLACE)] == missed + reset + GRASP + PLACE
     assert backend.captures == 1 + 3 + 3 + 3 + 3 + 1  # the look again: two at-rest frames and the observation
     assert Blackboard.get("/cycle") == 2  # a try again is not a cycle
-    assert [tick.get("pack/cycles/cycle/grasp-tries") for tick in history].count("FAILURE") == 0
+    tries = [tick.get("pack/cycles/cycle/grasp-tries/plan-and-grasp") for tick in history]
+    assert sum(now == "FAILURE" != before for before, now in zip(tries, tries[1:])) == 1  # one missed try, no more
