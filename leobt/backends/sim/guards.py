@@ -7,9 +7,10 @@ engine gives them, and returns a message saying what happened and where, or None
 - exploding speeds (the object moving faster than anything in the task can move it);
 - the object into the table top (within the table's footprint) or into a box wall deeper than
   a tolerance (by default half the object's radius), measured from the centre line sampled
-  finer than the radius, so a thin wall cannot slip between two samples. Within one radius of
-  either end the object's surface is taken as a rounded cap (radius sqrt(r² − (r − e)²) at a
-  distance e from the end), so a rod end standing close to a wall is not read as inside it.
+  finer than the radius, so a thin wall cannot slip between two samples. The object is taken
+  as a capsule whose rounded ends end at the object's ends (PyBullet's rod is that shape): the
+  union of spheres of radius r centred on the centre line from r after its start to r before
+  its end. So a rod end standing square against a wall is read as touching it, not inside.
 
 A gripper is checked by each engine against the same tolerance, ``GRIPPER_PENETRATION_M``.
 """
@@ -68,12 +69,14 @@ def sample_centreline(nodes: np.ndarray, spacing_m: float) -> np.ndarray:
 
 
 def surface_samples(nodes: np.ndarray, radius_m: float) -> tuple[np.ndarray, np.ndarray]:
-    """Centre-line samples (every r/2) and the object's radius at each: r, rounded at the ends."""
+    """Sphere centres (every r/2 along the centre line, none nearer an end than r) and their
+    radius r: the object as a capsule ending at its ends (an object shorter than 2r is one sphere)."""
     points = sample_centreline(nodes, radius_m / 2)
     along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
-    from_end = np.minimum(along, along[-1] - along)
-    inset = np.maximum(radius_m - from_end, 0.0)
-    return points, np.sqrt(np.maximum(radius_m**2 - inset**2, 0.0))
+    radius = min(radius_m, along[-1] / 2)
+    inset = np.clip(along, radius, along[-1] - radius)
+    centres = np.column_stack([np.interp(inset, along, points[:, axis]) for axis in range(3)])
+    return centres, np.full(len(centres), radius)
 
 
 def check_finite(nodes: np.ndarray, velocities: np.ndarray, angular: np.ndarray | None = None) -> str | None:

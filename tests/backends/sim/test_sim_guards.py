@@ -59,3 +59,11 @@ def test_a_rod_end_standing_close_to_a_wall_is_not_inside_it():
     assert check_walls(rod, R, WALLS, LIMITS) is None
     # 11.5 mm past the face, the end is in the wall.
     assert "+x wall" in check_walls(rod + [0.007 + R / 2, 0.0, 0.0], R, WALLS, LIMITS)
+
+
+def test_a_rod_end_square_against_a_wall_is_read_as_deep_as_it_is_pressed_in():
+    # The end of a rod along x pressed 2 mm past the +x wall's inner face (x = 135 mm): its
+    # rounded end is 2 mm in the wall, under the tolerance; 10 mm past the face is over it.
+    rod = np.array([[-0.1, 0.0, R], [0.137, 0.0, R]])
+    assert check_walls(rod, R, WALLS, LIMITS) is None
+    assert "went 10.0 mm into the box's +x wall" in check_walls(rod + [0.008, 0.0, 0.0], R, WALLS, LIMITS)
