@@ -23,6 +23,7 @@ from leobt.bench.paper_tables import ACCURACY, SIMILARITY
 from leobt.bench.plot import plot_success
 from leobt.catalog import Material, parse_box, parse_object
 from leobt.geometry.template import capacity_m
+from leobt.report.outcome import versions
 from leobt.scenario import Scenario
 
 
@@ -109,6 +110,7 @@ def run_matrix(
             for o in objects for b in boxes if fits(o, b, materials)]
     return {
         "backend": backend, "tree": str(tree), "seeds": seeds, "first_seed": first_seed, "wall_time_s": round(time.perf_counter() - started, 1),
+        "versions": versions(),
         "rows": rows, "refused": [{"object": o, "box": b} for o, b in refused], "runs": reports,
     }
 
@@ -161,6 +163,8 @@ def markdown(result: dict[str, Any], command: str) -> str:
     """The bench's tables beside the paper's, as Markdown."""
     lines = [f"# Experiment matrix ({result['backend']}, {seeds_label(result)})", "",
              f"Made by `{command}` in {result['wall_time_s']:.0f} s.", "",
+             "Versions (a run is deterministic per seed on these; other releases of the engines take other paths): "
+             + ", ".join(f"{name} {release}" for name, release in result.get("versions", {}).items()) + ".", "",
              "## Geometry estimates (% of ground truth, mean ± sd over the runs' first observation)", "",
              "| object | box | length % | paper length % | width % | paper width % |", "| --- | --- | --- | --- | --- | --- |"]
     for row in result["rows"]:

@@ -3,6 +3,7 @@
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from scripted_backend import ScriptedBackend
@@ -35,6 +36,7 @@ def test_matrix_runs_seeds_in_workers_refuses_over_capacity_and_writes_tables(tm
     table = (tmp_path / "bench.md").read_text()
     assert "| PEF-972 | 270x207x80 | 2/2 |" in table and "98.80 ± 0.81" in table  # the paper's length figure beside ours
     assert "NL-600 in 270x207x80" in table
+    assert f"numpy {np.__version__}" in table  # the versions the figures were made with
     assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["successes"] == 2
     assert all((tmp_path / "runs" / f"PEF-972_270x207x80_seed{seed}" / "report.json").is_file() for seed in (0, 1))
     assert (tmp_path / "bench.png").read_bytes()[:4] == b"\x89PNG"
