@@ -4,7 +4,9 @@ What the model holds, all in the box frame (table top z = 0):
 
 - the table as a thick slab and the box's four walls, from the shared wall slabs;
 - the rod as an explicit chain: a free first segment, then one body per segment on a ball joint
-  with stiffness k = E·I/ℓ and damping τ·k (MuJoCo 4 removed the composite cable). The chain is
+  with stiffness k = E·I/ℓ and damping τ·k (MuJoCo 4 removed the composite cable). A ball
+  joint has one stiffness, so the rod twists with k too: a round rod's G·J/ℓ is k/(1 + ν),
+  3/4 of k for a foam's ν ≈ 1/3 (the paper gives no ν). The chain is
   written straight, so the springs' rest shape is straight (a relaxing material's rests then
   creep with its bends: leobt.backends.sim.relaxation); the backend then sets the joints to
   the scenario's start shape. A round rod's segments are drawn as capsules (their end caps end

@@ -160,7 +160,7 @@ class PyBulletBackend:
             self.object = RodChain(c, self.rod, self.rod.nodes_from_centreline(start),
                                    linear_damping=self.options.linear_damping,
                                    angular_damping=self.rod.angular_damping(self.options.angular_damping),
-                                   friction=self.options.friction,
+                                   friction=self.options.friction, rolling_friction_m=self.options.rolling_friction_m,
                                    relaxation=StressRelaxation.of_material(scenario.leo.material), dt=self.dt)
         self.camera = Camera(c, scenario.camera, scenario.table, self.table)
         self._last_render: Render | None = None

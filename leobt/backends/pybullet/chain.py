@@ -59,9 +59,11 @@ class RodChain:
 
     def __init__(self, client: int, rod: RodDiscretization, nodes: np.ndarray, *, linear_damping: float,
                  angular_damping: float, friction: float, fixed_base: bool = False, color=(0.95, 0.75, 0.2, 1),
-                 relaxation: StressRelaxation | None = None, dt: float = 0.0) -> None:
+                 relaxation: StressRelaxation | None = None, dt: float = 0.0, rolling_friction_m: float = 0.0) -> None:
         """``relaxation`` (with the physics step ``dt`` it is advanced by): the foam's stress
-        relaxation in bending; None or a zero fraction keeps the springs resting straight."""
+        relaxation in bending; None or a zero fraction keeps the springs resting straight.
+        ``rolling_friction_m``: how a round section's segments resist rolling (its flattened
+        contact patch, leobt.backends.pybullet.options); a square section's boxes roll on edges."""
         self.client = client
         self.rod = rod
         n, length = rod.segments, rod.segment_length_m
@@ -108,6 +110,8 @@ class RodChain:
         for link, link_inertia in zip([-1, *self.joints], [list(inertia.diagonal), *inertias]):
             p.changeDynamics(self.body, link, linearDamping=linear_damping, angularDamping=angular_damping,
                              lateralFriction=friction, jointDamping=0.0, maxJointVelocity=1000.0, physicsClientId=client)
+            if rod.leo.section.shape is not Shape.SQUARE and link in self.segment_links:
+                p.changeDynamics(self.body, link, rollingFriction=rolling_friction_m, physicsClientId=client)
             if not (fixed_base and link == -1):
                 p.changeDynamics(self.body, link, localInertiaDiagonal=link_inertia, physicsClientId=client)
         p.changeDynamics(self.body, -1, activationState=p.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=client)

@@ -13,6 +13,18 @@ leobt.backends.sim.rod and docs/simulation.md):
 - ``angular_damping`` 0.1 /s before inertia scaling, divided by Is so the drag torque is the
   same as without scaling.
 - ``solver_iterations`` 50: fewer let a grasped chain sag at its constraints.
+- ``rolling_friction_m`` 1.5 mm on a round rod's segments: the torque that resists a capsule
+  rolling, per newton pressing it (Bullet combines it with the other body's friction). A foam
+  rod meets the floor, the walls and its own turns over a flattened patch, not at a line, and
+  rolling it drags that patch round; a capsule rolls free, and a turn pressed sideways against
+  the next one rolls up onto it. 1.5 mm is the patch's half-width where packed turns press each
+  other (Hertz, a ≈ sqrt(4·q·R/(π·E*)), for PEF at q ≈ 100 N/m: a turn's relaxed bending
+  moment, ~1 N·m, over ~0.1 m of contact; 3.8 mm under a 20 N press of the 30 mm jaws, 0.06 mm
+  under the rod's own weight). MuJoCo's box contacts (docs/mujoco.md) stand for the same patch
+  and resist a roll up to a half-width of 19 mm. A square section (a box) has its patch.
+  Measured on the PyBullet matrix (2 seeds, session 14): 27 → 31 of 50, SCF-830's three runs
+  that ended at e 27-29 mm now 17.9-18.8; one run lost (PEF-558 in 270x207x80, seed 1); the
+  real-time factor 3.4 → 2.7.
 - ``grasp_friction_torque_nm`` 0.03: the moment above which a held rod turns in the jaws about
   their closing axis, the two pads' torsional friction 2·μ·N·(2/3)·a ≈ 0.027 N·m (μ 0.8, a 5 N
   squeeze, 5 mm patches), as the MuJoCo backend's: a short rod's weight over a lever does not
@@ -51,8 +63,13 @@ class PyBulletOptions(ControlStepping):
     solver_iterations: int = 50
     friction: float = 0.8
     grasp_friction_torque_nm: float = 0.03
+    rolling_friction_m: float = 0.0015
     softbody_cells: int = 2
     softbody_dt: float = 1.0 / 1000
+
+
+NON_NEGATIVE = ("linear_damping", "angular_damping", "grasp_friction_torque_nm", "rolling_friction_m")
+"""Options that may be 0 (no drag, a free hinge, no rolling resistance), never negative."""
 
 
 def options_from_mapping(data: dict[str, Any] | None, overrides: dict[str, Any] | None = None) -> PyBulletOptions:
@@ -66,7 +83,10 @@ def options_from_mapping(data: dict[str, Any] | None, overrides: dict[str, Any] 
         kind = int if known[key].type in ("int", int) else float
         if isinstance(value, bool) or not isinstance(value, (int, float)) or (kind is int and int(value) != value):
             raise PyBulletOptionError(f"pybullet: option {key!r} must be {'an integer' if kind is int else 'a number'}, got {value!r}")
-        if not value > 0 and key not in ("linear_damping", "angular_damping", "grasp_friction_torque_nm"):
+        if key in NON_NEGATIVE:
+            if not value >= 0:
+                raise PyBulletOptionError(f"pybullet: option {key!r} must be >= 0, got {value!r}")
+        elif not value > 0:
             raise PyBulletOptionError(f"pybullet: option {key!r} must be positive, got {value!r}")
         values[key] = kind(value)
     if values.get("segments", 2) < 2:

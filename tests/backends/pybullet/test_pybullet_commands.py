@@ -74,3 +74,5 @@ def test_unknown_engine_options_are_named():
         PyBulletBackend(scenario(), segmnets=10)
     with pytest.raises(PyBulletOptionError, match="'dt' must be positive"):
         PyBulletBackend(scenario(), dt=0.0)
+    with pytest.raises(PyBulletOptionError, match="'rolling_friction_m' must be >= 0, got -0.001"):
+        PyBulletBackend(scenario(), rolling_friction_m=-0.001)

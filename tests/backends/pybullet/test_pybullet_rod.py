@@ -1,4 +1,5 @@
-"""The chain itself: one pass of the rod lying on another rests on it (self-collision)."""
+"""The chain itself: one pass of the rod lying on another rests on it (self-collision), a held
+bend relaxes, a round rod's contact patch resists rolling."""
 
 import math
 from dataclasses import replace
@@ -92,3 +93,37 @@ def test_a_relaxing_chain_held_bent_loses_the_relaxing_fraction_of_its_bending_t
         np.testing.assert_allclose(torques / (-chain.stiffness * bend), relaxation.relaxed_moment_ratio(held_s), rtol=1e-6)
     finally:
         p.disconnect(physicsClientId=client)
+
+
+def _roll_under_a_spin_torque(rolling_friction_m: float) -> float:
+    """A straight PEF-300 on the table, each segment turned about its axis by 4 µN·m for 1 s:
+    how far its middle moved sideways (a capsule that rolls moves by r·φ)."""
+    leo = parse_object("PEF-300")
+    rod = RodDiscretization(leo, segments=10)
+    dt = min(rod.stable_step_s, 1 / 480)
+    client = p.connect(p.DIRECT)
+    try:
+        p.setGravity(0.0, 0.0, -9.81, physicsClientId=client)
+        p.setTimeStep(dt, physicsClientId=client)
+        p.setPhysicsEngineParameter(numSolverIterations=50, physicsClientId=client)
+        table = p.createCollisionShape(p.GEOM_BOX, halfExtents=[1.0, 1.0, 0.025], physicsClientId=client)
+        floor = p.createMultiBody(0.0, table, -1, [0.0, 0.0, -0.025], physicsClientId=client)
+        p.changeDynamics(floor, -1, lateralFriction=0.8, physicsClientId=client)
+        nodes = np.column_stack([np.linspace(0.0, leo.length_m, 11), np.zeros(11), np.full(11, rod.radius_m)])
+        chain = RodChain(client, rod, nodes, linear_damping=10.0, angular_damping=rod.angular_damping(0.1),
+                         friction=0.8, rolling_friction_m=rolling_friction_m)
+        for _ in range(int(round(1.0 / dt))):
+            chain.apply_springs()
+            _, axes, _, _ = chain.segment_states()
+            for link, axis in zip(chain.segment_links, axes):
+                p.applyExternalTorque(chain.body, link, (4e-6 * axis).tolist(), p.WORLD_FRAME, physicsClientId=client)
+            p.stepSimulation(physicsClientId=client)
+        return float(abs(np.median(chain.centreline()[:, 1])))
+    finally:
+        p.disconnect(physicsClientId=client)
+
+
+def test_a_round_rod_resists_rolling_by_its_contact_patch():
+    # Each 30 mm segment weighs 0.55 g: its patch holds 1.5 mm · 0.8 · 5.4 mN ≈ 6.5 µN·m.
+    assert _roll_under_a_spin_torque(0.0015) < 0.00002
+    assert _roll_under_a_spin_torque(0.0) > 0.0004
