@@ -68,15 +68,14 @@ def sample_centreline(nodes: np.ndarray, spacing_m: float) -> np.ndarray:
     return np.vstack([inner.reshape(-1, 3), nodes[-1:]])
 
 
-def surface_samples(nodes: np.ndarray, radius_m: float) -> tuple[np.ndarray, np.ndarray]:
+def capsule_spheres(nodes: np.ndarray, radius_m: float) -> tuple[np.ndarray, float]:
     """Sphere centres (every r/2 along the centre line, none nearer an end than r) and their
     radius r: the object as a capsule ending at its ends (an object shorter than 2r is one sphere)."""
     points = sample_centreline(nodes, radius_m / 2)
     along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
     radius = min(radius_m, along[-1] / 2)
     inset = np.clip(along, radius, along[-1] - radius)
-    centres = np.column_stack([np.interp(inset, along, points[:, axis]) for axis in range(3)])
-    return centres, np.full(len(centres), radius)
+    return np.column_stack([np.interp(inset, along, points[:, axis]) for axis in range(3)]), radius
 
 
 def check_finite(nodes: np.ndarray, velocities: np.ndarray, angular: np.ndarray | None = None) -> str | None:
@@ -118,12 +117,12 @@ def _tolerance(radius_m: float, limits: GuardLimits) -> float:
 def check_table(nodes: np.ndarray, radius_m: float, table: TableSpec, limits: GuardLimits) -> str | None:
     """A message when the object's surface is deeper than the tolerance into the table top z = 0."""
     tolerance = _tolerance(radius_m, limits)
-    points, radii = surface_samples(nodes, radius_m)
+    points, radius = capsule_spheres(nodes, radius_m)
     c, s = math.cos(table.yaw_rad), math.sin(table.yaw_rad)
     relative = points[:, :2] - np.asarray(table.center_xy_m)
     local = np.column_stack([c * relative[:, 0] + s * relative[:, 1], -s * relative[:, 0] + c * relative[:, 1]])
     over = (np.abs(local) <= np.asarray(table.size_xy_m) / 2).all(axis=1)
-    depth = np.where(over & (points[:, 2] > -table.thickness_m), radii - points[:, 2], -np.inf)
+    depth = np.where(over & (points[:, 2] > -table.thickness_m), radius - points[:, 2], -np.inf)
     worst = int(np.argmax(depth))
     if depth[worst] > tolerance:
         return (
@@ -136,10 +135,10 @@ def check_table(nodes: np.ndarray, radius_m: float, table: TableSpec, limits: Gu
 def check_walls(nodes: np.ndarray, radius_m: float, walls: tuple[Slab, ...], limits: GuardLimits) -> str | None:
     """A message when the object's surface is deeper than the tolerance into a box wall."""
     tolerance = _tolerance(radius_m, limits)
-    points, radii = surface_samples(nodes, radius_m)
+    points, radius = capsule_spheres(nodes, radius_m)
     for wall in walls:
         outside = np.maximum(np.maximum(wall.lower - points, points - wall.upper), 0.0)
-        depth = radii - np.linalg.norm(outside, axis=1)
+        depth = radius - np.linalg.norm(outside, axis=1)
         worst = int(np.argmax(depth))
         if depth[worst] > tolerance:
             return (
