@@ -11,7 +11,11 @@ doc: >
   left outside but part of the packed object stands above its layer, the active arm presses
   it down and holds it while the assistant lets go and resets (press.yaml); then both arms go
   back to x(t0) (Reset, "needed to visually observe the object") and a last observation,
-  with nothing occluding the box, gives the final e. Part of the object may stand up only once
+  with nothing occluding the box, gives the final e. A press can push part of the object out
+  of the box again (PUF-972 in 270x207x80: its tail, left standing against the −x wall by
+  cycle 3 where nothing is outside, is levered 45 mm out over the rim by the first press, at
+  the +x end): the presses stop, and another round of cycles lays it, the arm nearer to it
+  taking the active role (both are free, so no handover), up to three rounds. Part of the object may stand up only once
   the assistant's press is lifted (PEF-600 in 270x207x80: a straight tail against the +x wall
   bows up 49 mm): while the look finds it raised more than 2 mm, the active arm presses and
   looks again, up to three times, and the last look gives the final e. An end springing back
@@ -30,78 +34,96 @@ root:
           name: first-look
           attempts: 3
           child: observe
-      - choose_active_arm
       - loop_until:
-          name: cycles
+          name: rounds
+          max_iterations: 3  # a press can push part of the object out again: more cycles lay it
           condition: nothing_outside_box
           child:
             sequence:
-              name: cycle
+              name: round
               children:
-                - next_cycle: {max_cycles: 6}
-                - recover:
-                    name: grasp-tries
-                    attempts: 3
-                    children:
-                      - sequence:
-                          name: plan-and-grasp
-                          children:
-                            - plan_references: {placing_offset_m: 0.05, fixing_distance_m: 0.10, clear_packed_turns: true, overbend_end: true}
-                            - subtree: {file: grasp.yaml}
-                      - sequence:
-                          name: look-again
-                          children:  # a missed grasp: out of the camera's view, and see where the object is now
-                            - movement: {arm: active, gripper: open, primitive: reset}
-                            - retry:
-                                name: look-before-regrasp
-                                attempts: 16
-                                child:
-                                  sequence:
-                                    name: still-before-regrasp
-                                    children:
-                                      - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
-                                      - observe: {history: replace}
-                - subtree: {file: place.yaml}
-                - subtree: {file: release.yaml}
-                - retry:
-                    name: look
-                    attempts: 16
-                    child:
-                      sequence:
-                        name: still-look
-                        children:
-                          - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
-                          - observe
                 - choose_active_arm
                 - selector:
-                    name: change-if-needed
-                    memory: true  # once changing, finish it: after swap_roles the active arm is the nearest
-                    children:
+                    name: roles
+                    children:  # both arms are free here: the roles change without a handover
                       - active_is_nearest
-                      - subtree: {file: change.yaml}
-      - selector:
-          name: flatten-if-needed
-          memory: true
-          children:  # up to 3 presses; then, flat or not, the final look's e decides
-            - loop_until:
-                name: flatten
-                max_iterations: 3  # a press can raise another place (a stiff end springs up as a bend goes down)
-                condition: {object_lies_flat: {tolerance_m: 0.012}}
-                child:
-                  sequence:
-                    name: press-and-look
-                    children:
-                      - subtree: {file: press.yaml}
-                      - retry:
-                          name: look-after-press
-                          attempts: 8
+                      - swap_roles
+                - loop_until:
+                    name: cycles
+                    condition: nothing_outside_box
+                    child:
+                      sequence:
+                        name: cycle
+                        children:
+                          - next_cycle: {max_cycles: 6}
+                          - recover:
+                              name: grasp-tries
+                              attempts: 3
+                              children:
+                                - sequence:
+                                    name: plan-and-grasp
+                                    children:
+                                      - plan_references: {placing_offset_m: 0.05, fixing_distance_m: 0.10, clear_packed_turns: true, overbend_end: true}
+                                      - subtree: {file: grasp.yaml}
+                                - sequence:
+                                    name: look-again
+                                    children:  # a missed grasp: out of the camera's view, and see where the object is now
+                                      - movement: {arm: active, gripper: open, primitive: reset}
+                                      - retry:
+                                          name: look-before-regrasp
+                                          attempts: 16
+                                          child:
+                                            sequence:
+                                              name: still-before-regrasp
+                                              children:
+                                                - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
+                                                - observe: {history: replace}
+                          - subtree: {file: place.yaml}
+                          - subtree: {file: release.yaml}
+                          - retry:
+                              name: look
+                              attempts: 16
+                              child:
+                                sequence:
+                                  name: still-look
+                                  children:
+                                    - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
+                                    - observe
+                          - choose_active_arm
+                          - selector:
+                              name: change-if-needed
+                              memory: true  # once changing, finish it: after swap_roles the active arm is the nearest
+                              children:
+                                - active_is_nearest
+                                - subtree: {file: change.yaml}
+                - selector:
+                    name: flatten-if-needed
+                    memory: true
+                    children:  # up to 3 presses; then, flat or not, the final look's e decides
+                      - loop_until:
+                          name: flatten
+                          max_iterations: 3  # a press can raise another place (a stiff end springs up as a bend goes down)
+                          condition:
+                            selector:
+                              name: flat-or-out
+                              children:  # flat; or part of it pushed out of the box: a cycle lays it
+                                - object_lies_flat: {tolerance_m: 0.012}
+                                - inverter: {child: nothing_outside_box}
                           child:
                             sequence:
-                              name: still-after-press
+                              name: press-and-look
                               children:
-                                - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
-                                - observe: {history: replace}
-            - success
+                                - subtree: {file: press.yaml}
+                                - retry:
+                                    name: look-after-press
+                                    attempts: 8
+                                    child:
+                                      sequence:
+                                        name: still-after-press
+                                        children:
+                                          - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
+                                          - observe: {history: replace}
+                      - success
       - sequence:
           name: clear-view
           children:

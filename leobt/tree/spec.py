@@ -12,7 +12,7 @@ from typing import Any
 class NodeSpec:
     """One node of a loaded tree.
 
-    ``path`` is unique in the tree (``pack/cycles/cycle/grasp-tries/plan-and-grasp/grasp/hover-grasp``) and is the name of
+    ``path`` is unique in the tree (``pack/rounds/round/cycles/cycle/grasp-tries/plan-and-grasp/grasp/hover-grasp``) and is the name of
     the py_trees node built from it. ``remap`` (leaves) maps each blackboard key the node's type
     uses to the key it really reads or writes. ``subtree`` is set on the root of an included
     file (the file), whose ``name`` is the one given where it was included.

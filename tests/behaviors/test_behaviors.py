@@ -207,6 +207,38 @@ def test_pack_presses_again_while_the_free_object_stands_up(scenario, tmp_path, 
     assert abs(final.e - scenario.leo.width_m / 2) <= 0.25 * scenario.leo.width_m / 2
 
 
+def test_pack_runs_another_round_of_cycles_when_a_press_pushes_part_of_the_object_out(scenario, tmp_path):
+    """The look after cycle 2 sees nothing outside but part of the object 40 mm up: the active
+    arm (Right) presses it; the look after the press sees the tail pushed out over the −x wall
+    (PUF-972 in 270x207x80 on MuJoCo). The presses stop, Left, nearer to it and free, takes the
+    active role without a handover, and cycle 3 lays the tail; then the object lies flat."""
+    template = spiral_template(scenario.box, scenario.leo)
+    camera, d = scenario.camera, scenario.leo.width_m
+    bowed = template.points.copy()
+    bowed[85:105, 2] += 0.04 * np.sin(np.linspace(0.0, np.pi, 20))  # round the +x end, away from the press
+    packed = template.points[template.arclength <= 0.75]
+    tail = np.column_stack([np.linspace(packed[-1, 0], -0.45, 40), np.full(40, packed[-1, 1])])
+    pushed_out = drape_over_rim(np.vstack([packed[:, :2], tail[1:]]), scenario.box, d)
+    shape = (camera.height, camera.width)
+    rods = [bowed] * 3 + [pushed_out] * 3 + [template.points] * 4
+    views = frames(scenario)[:-3] + [render(camera.K, camera.T_box_camera, shape, [Rod(rod, scenario.leo.section)],
+                                            box=scenario.box, seed=30 + k) for k, rod in enumerate(rods)]
+    backend = ScriptedBackend(scenario, frames=views)
+    tree = tree_from_yaml(f"root:\n  subtree: {{file: {TREES / 'pack.yaml'}}}\n", tmp_path, backend)
+    history = run_until_done(tree, backend)
+    assert history[-1]["pack"] == "SUCCESS", tree.root.tip().feedback_message
+    assert history[-1]["pack/rounds"] == "SUCCESS" and Blackboard.get("/cycle") == 3
+    calls = [call for call in backend.calls if call[0] != "capture"]
+    swapped = [(name, {L: R, R: L}.get(arm, arm), detail) for name, arm, detail in GRASP + PLACE + RELEASE]
+    # press.yaml by Right (hover, approach, fix; Left leaves and resets; Right holds, leaves)
+    press = [gripper(R, "close"), motion(R), gripper(R, "close"), motion(R), gripper(R, "close"), motion(R),
+             motion(L), gripper(L, "open"), motion(L), motion(R)]
+    clear_view = [motion(L), motion(R), gripper(R, "open"), motion(R)]  # Left active now
+    assert calls == GRASP + PLACE + RELEASE + CHANGE + swapped + press + GRASP + PLACE + RELEASE + clear_view
+    assert backend.captures == 1 + 3 + 3 + 3 + 3 + 3 + 1
+    assert Blackboard.get("/active") == L
+
+
 class MissesFirstGrasp(ScriptedBackend):
     """The first Close of the left gripper catches nothing (the object moved since the look)."""
 
@@ -229,5 +261,5 @@ def test_pack_resets_looks_again_and_grasps_again_after_a_missed_grasp(scenario,
     assert calls[:len(missed + reset + GRASP + PLACE)] == missed + reset + GRASP + PLACE
     assert backend.captures == 1 + 3 + 3 + 3 + 3 + 1  # the look again: two at-rest frames and the observation
     assert Blackboard.get("/cycle") == 2  # a try again is not a cycle
-    tries = [tick.get("pack/cycles/cycle/grasp-tries/plan-and-grasp") for tick in history]
+    tries = [tick.get("pack/rounds/round/cycles/cycle/grasp-tries/plan-and-grasp") for tick in history]
     assert sum(now == "FAILURE" != before for before, now in zip(tries, tries[1:])) == 1  # one missed try, no more

@@ -39,13 +39,17 @@ def test_every_node_points_at_the_line_that_names_it(path):
 
 def test_pack_is_the_papers_loop_over_the_four_behaviors():
     spec = load_tree(ROOT / "trees" / "pack.yaml")
-    loop = spec.node("pack/cycles")
+    rounds = spec.node("pack/rounds")  # cycles, then presses; again if a press pushed part of it out
+    assert rounds.type == "loop_until" and rounds.children[0].type == "nothing_outside_box"
+    assert [child.name for child in spec.node("pack/rounds/round").children] == [
+        "choose_active_arm", "roles", "cycles", "flatten-if-needed"]
+    loop = spec.node("pack/rounds/round/cycles")
     assert loop.type == "loop_until" and loop.children[0].type == "nothing_outside_box"
-    cycle = [child.name for child in spec.node("pack/cycles/cycle").children]
+    cycle = [child.name for child in spec.node("pack/rounds/round/cycles/cycle").children]
     assert cycle[1:4] == ["grasp-tries", "place", "release"]
-    tries = spec.node("pack/cycles/cycle/grasp-tries")  # a missed grasp: reset, look again, try again
+    tries = spec.node("pack/rounds/round/cycles/cycle/grasp-tries")  # a missed grasp: reset, look again, try again
     assert tries.type == "recover" and [child.name for child in tries.children] == ["plan-and-grasp", "look-again"]
-    assert [child.name for child in spec.node("pack/cycles/cycle/grasp-tries/plan-and-grasp").children] == [
+    assert [child.name for child in spec.node("pack/rounds/round/cycles/cycle/grasp-tries/plan-and-grasp").children] == [
         "plan_references", "grasp"]
     assert [node.subtree.name for node in spec.walk() if node.subtree] == [
         "grasp.yaml", "place.yaml", "release.yaml", "change.yaml", "press.yaml", "press.yaml"]  # the last: flat-when-free

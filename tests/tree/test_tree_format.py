@@ -102,9 +102,9 @@ def test_the_diagram_draws_every_node_and_one_cluster_per_included_file():
 
 def test_statuses_colour_the_nodes_by_path():
     spec = load_tree(PACK)
-    dot = to_dot(spec, statuses={"pack/cycles/cycle/grasp-tries/plan-and-grasp/grasp/hover-grasp": "RUNNING", "pack/first-look": "FAILURE"}).to_string()
+    dot = to_dot(spec, statuses={"pack/rounds/round/cycles/cycle/grasp-tries/plan-and-grasp/grasp/hover-grasp": "RUNNING", "pack/first-look": "FAILURE"}).to_string()
     assert dot.count(STATUS_COLOURS["RUNNING"]) == 1 and dot.count(STATUS_COLOURS["FAILURE"]) == 1
-    outline = to_ascii(spec, statuses={"pack/cycles": "RUNNING"})
+    outline = to_ascii(spec, statuses={"pack/rounds/round/cycles": "RUNNING"})
     assert "↻ cycles  [loop_until]  RUNNING" in outline
     assert len(outline.splitlines()) == sum(1 for _ in spec.walk())
 
