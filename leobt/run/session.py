@@ -108,8 +108,9 @@ def run_packing(options: RunOptions) -> RunResult:
             if tree.root.status in (Status.SUCCESS, Status.FAILURE):
                 break
             fault = backend.fault()
-            if fault is not None:
-                record.stop_reason = f"backend fault: {fault}"
+            if fault is not None:  # named after the node that was running, as a failed node's reason is
+                running = _running_path(tree.root)
+                record.stop_reason = f"{tree.root.name}{'/' + running if running else ''}: backend fault: {fault}"
                 break
             if now >= options.max_sim_time_s:
                 record.stop_reason = f"the run exceeded its budget of {options.max_sim_time_s:g} s of simulated time"

@@ -13,7 +13,7 @@ from test_behaviors import frames
 
 from leobt.arms import Arm
 from leobt.backends import registry
-from leobt.backends.base import Capability
+from leobt.backends.base import Capability, Fault
 from leobt.catalog import parse_box, parse_object
 from leobt.cli.main import main
 from leobt.run.session import RunOptions, run_packing
@@ -87,6 +87,29 @@ def failing(scenario, gui=False, frames=()):
     for _ in range(20):
         backend.then(Arm.LEFT, Outcome(steps=2, fail="protective stop"))
     return backend
+
+
+class FaultsAfter(ScriptedBackend):
+    """A scripted cell that faults (an object through a wall, say) 2 s into the run, while its
+    commands go on as if nothing happened: the runner, not a node, notices it."""
+
+    def fault(self) -> Fault | None:
+        return Fault("the object went 30.0 mm into the box's +x wall", 2.0) if self.clock >= 2.0 else None
+
+
+def faulting(scenario, gui=False, frames=()):
+    return FaultsAfter(scenario, frames=list(frames), capabilities=NO_TRUTH)
+
+
+def test_a_backend_fault_stops_the_run_naming_the_node_that_was_running(scenario, tmp_path, monkeypatch):
+    monkeypatch.setitem(registry.BUILTIN_BACKENDS, "faulting", f"{__name__}:faulting")
+    monkeypatch.setitem(registry.BUILTIN_CAPABILITIES, "faulting", NO_TRUTH)
+    result = run_packing(RunOptions(tree=TREES / "pack.yaml", scenario=scenario, backend="faulting", out_dir=tmp_path,
+                                    progress=False, backend_options={"frames": frames(scenario)}))
+    assert not result.success and result.exit_code == 1
+    # 2 s in, the first cycle's grasp is hovering over p^G
+    assert result.report["reason"] == ("pack/rounds/round/cycles/cycle/grasp-tries/plan-and-grasp/grasp/hover-grasp/"
+                                       "hover: backend fault: the object went 30.0 mm into the box's +x wall (at t = 2.000 s)")
 
 
 def test_a_failed_action_fails_the_run_and_replay_shows_it(scenario, tmp_path, capsys, monkeypatch):
