@@ -3,7 +3,8 @@
 The gripper is a palm with two fingers on prismatic joints closing across the tool's y-axis;
 its frame is the tool point [x, y, z, θ] (z up, yaw θ), centred between the jaws. A fixed
 constraint to the world, moved every physics step to the trajectory's sample, drives it with a
-force limit, so a closed gripper pressed onto the object stops on it (Fix presses by contact).
+force limit, so a closed gripper pressed onto the object stops on it (Fix presses by contact);
+a prismatic one to the same target, free along z, holds it sideways as firmly as a UR arm does.
 Its size follows the object and the box: the jaws open to d_O plus a margin and reach 0.6·d_O/2
 below the tool point, so a gripper closing on a rod lying on the table stays clear of the table,
 and up to the palm max(d_O/2, h_B − d_O/2) + 10 mm above it, so the palm (wider than the open
@@ -48,6 +49,10 @@ JAW_INERTIA_KGM2 = 1e-5
 """The jaw link that carries a grasp on its pinch hinge: a finger's mass, and an inertia of the
 order of a held segment's (scaled) one, so the solver's friction row is not ill-conditioned."""
 DRIVE_FORCE_N = 20.0
+SIDEWAYS_FORCE_N = 150.0
+"""Sideways (x, y, and the tool's tilt and yaw) the arm holds its pose up to a UR arm's default
+safety force limit, as the MuJoCo drive does; only up and down is the drive as soft as 20 N,
+so that Fix presses by contact with at most that force."""
 FINGER_FORCE_N = 10.0
 CLOSING_TIME_S = 0.25
 """The fingers' full stroke, fully open to closed: their speed is capped to it."""
@@ -161,15 +166,21 @@ class Gripper:
                                         home.position.tolist(), childFrameOrientation=tool_orientation(home.theta),
                                         physicsClientId=client)
         p.changeConstraint(self.drive, maxForce=DRIVE_FORCE_N, physicsClientId=client)
+        self.sideways = p.createConstraint(self.body, -1, -1, -1, p.JOINT_PRISMATIC, [0, 0, 1], [0, 0, 0],
+                                           home.position.tolist(), childFrameOrientation=tool_orientation(home.theta),
+                                           physicsClientId=client)  # free along z: the drive alone moves it there
+        p.changeConstraint(self.sideways, maxForce=SIDEWAYS_FORCE_N, physicsClientId=client)
         self.closed = False
         self.grasp: Hold | None = None
         self.set_fingers(geometry.jaws.opening_m)
 
     def move_to(self, pose: np.ndarray) -> None:
-        """Move the drive constraint's target to [x, y, z, θ]."""
-        p.changeConstraint(self.drive, jointChildPivot=[float(pose[0]), float(pose[1]), float(pose[2])],
-                           jointChildFrameOrientation=tool_orientation(float(pose[3])), maxForce=DRIVE_FORCE_N,
-                           physicsClientId=self.client)
+        """Move the drive's and the sideways hold's targets to [x, y, z, θ]."""
+        pivot, orientation = [float(pose[0]), float(pose[1]), float(pose[2])], tool_orientation(float(pose[3]))
+        p.changeConstraint(self.drive, jointChildPivot=pivot, jointChildFrameOrientation=orientation,
+                           maxForce=DRIVE_FORCE_N, physicsClientId=self.client)
+        p.changeConstraint(self.sideways, jointChildPivot=pivot, jointChildFrameOrientation=orientation,
+                           maxForce=SIDEWAYS_FORCE_N, physicsClientId=self.client)
 
     def pose(self) -> Pose4:
         position, orientation = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)

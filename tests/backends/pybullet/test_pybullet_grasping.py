@@ -154,3 +154,27 @@ def test_a_press_stops_on_the_rod_below_its_setpoint_and_the_setpoint_is_the_las
     move(backend, Arm.LEFT, goal)
     assert backend.commanded_pose(Arm.LEFT).as_array() == pytest.approx(goal, abs=1e-9)
     assert backend.pose(Arm.LEFT).z > goal[2] + 0.002
+
+
+def test_the_gripper_holds_its_pose_sideways_but_gives_way_up_above_the_press_force(make_backend):
+    """A UR arm holds its pose sideways up to its safety limit (150 N): a bent rod pushing a
+    held gripper 100 N sideways moves it under a millimetre; up and down the drive gives way
+    above 20 N, so that Fix presses by contact with at most that force."""
+    import pybullet as p
+
+    from leobt.backends.pybullet.gripper import DRIVE_FORCE_N
+
+    backend = make_backend("PEF-360")
+    body, client = backend._arms[Arm.LEFT].gripper.body, backend.client
+    start = np.array(p.getBasePositionAndOrientation(body, physicsClientId=client)[0])
+
+    def pushed(force) -> np.ndarray:
+        for _ in range(240):  # 1 s at 240 Hz
+            position = p.getBasePositionAndOrientation(body, physicsClientId=client)[0]
+            p.applyExternalForce(body, -1, force, position, p.WORLD_FRAME, physicsClientId=client)
+            p.stepSimulation(physicsClientId=client)
+        return np.array(p.getBasePositionAndOrientation(body, physicsClientId=client)[0]) - start
+
+    assert np.linalg.norm(pushed([100.0, 0.0, 0.0])) < 0.001
+    assert np.linalg.norm(pushed([0.0, -100.0, 0.0])) < 0.001
+    assert pushed([0.0, 0.0, 2 * DRIVE_FORCE_N])[2] > 0.05  # lifted well off its target
