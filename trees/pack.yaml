@@ -1,27 +1,27 @@
 doc: >
   The paper's cyclic action planner (section "State Machine"): observe, choose the active arm
   nearer to P^O, then loop grasp, place, release and (when the other arm is now nearer) change
-  the active arm, until no object points are outside the box; the task succeeds when the
-  shape difference e has converged to e* = d_O/2. Each cycle ends with the observation that
-  starts the next one (the paper measures e at the beginning of every loop), once two frames
-  0.5 s apart agree that the object is at rest (a stiff tail still creeping after the release
-  would be grasped where it was seen). A grasp that closes on nothing (a tail still sagging
-  or swinging since the look) is tried again, up to three times: the arm goes back out of the
-  camera's view, the object is seen again once at rest, and the references are planned anew. When nothing is
-  left outside but part of the packed object stands above its layer, the active arm presses
-  it down and holds it while the assistant lets go and resets (press.yaml); then both arms go
-  back to x(t0) (Reset, "needed to visually observe the object") and a last observation,
-  with nothing occluding the box, gives the final e. A press can push part of the object out
-  of the box again (PUF-972 in 270x207x80: its tail, left standing against the −x wall by
-  cycle 3 where nothing is outside, is levered 45 mm out over the rim by the first press, at
-  the +x end): the presses stop, and another round of cycles lays it, the arm nearer to it
-  taking the active role (both are free, so no handover), up to three rounds. Part of the object may stand up only once
-  the assistant's press is lifted (PEF-600 in 270x207x80: a straight tail against the +x wall
-  bows up 49 mm): while the look finds it raised more than 2 mm, the active arm presses and
-  looks again, up to three times, and the last look gives the final e. An end springing back
-  as its jaws open lifts the outer turns 5-8 mm, wedged between the wall and the next turn,
-  and each lifted millimetre adds to e (PEF-972 in 270x207x80: e 23.5 mm after one press,
-  19.7 after three).
+  the active arm, until no object points are outside the box; the task succeeds when the shape
+  difference e has converged to e* = d_O/2. Each cycle ends with the observation that starts the
+  next one (the paper measures e at the beginning of every loop), once two frames 0.5 s apart
+  agree that the object is at rest (a stiff tail still creeping after the release would be
+  grasped where it was seen). A grasp that closes on nothing (a tail still sagging or swinging
+  since the look) is tried again, up to three times: the arm goes back out of the camera's view,
+  the object is seen again once at rest, and the references are planned anew. When nothing is
+  left outside but part of the packed object stands above its layer, the active arm presses it
+  down and holds it while the assistant lets go and resets (press.yaml); then both arms go back
+  to x(t0) (Reset, "needed to visually observe the object") and a last observation, with nothing
+  occluding the box, gives the final e. A press can push part of the object out of the box again
+  (PUF-972 in 270x207x80: its tail, left standing against the −x wall by cycle 3 where nothing
+  is outside, is levered 45 mm out over the rim by the first press, at the +x end): the presses
+  stop, and another round of cycles lays it, the arm nearer to it taking the active role (both
+  are free, so no handover), up to three rounds. Part of the object may stand up only once the
+  assistant's press is lifted (PEF-600 in 270x207x80: a straight tail against the +x wall bows
+  up 49 mm): while the look finds it raised more than 2 mm, the active arm presses and looks
+  again, up to three times, and the last look gives the final e. An end springing back as its
+  jaws open lifts the outer turns 5-8 mm, wedged between the wall and the next turn, and each
+  lifted millimetre adds to e (PEF-972 in 270x207x80: e 23.5 mm after one press, 19.7 after
+  three).
 defaults:
   delta_h_m: 0.08     # Δh, Hover's height above a reference
   delta_f_m: 0.012    # Δf, Fix's height above the centre line z* (a PEF-38 rod's top is at 0.019)
