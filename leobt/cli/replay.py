@@ -30,16 +30,25 @@ def _action_test(spec: TreeSpec) -> Callable[[str], bool]:
     return is_action
 
 
+def _run_failed(trace: Trace) -> bool:
+    """Whether the traced run ended with its root failing."""
+    return bool(trace.events) and trace.events[-1].status == "FAILURE" and "/" not in trace.events[-1].node
+
+
 def first_real_failure(trace: Trace, spec: TreeSpec) -> TraceEvent | None:
-    """The first failed action. A run that failed without a failed action (e.g. e did not
-    converge) shows its first failure."""
-    return trace.first_failure(_action_test(spec)) or trace.first_failure()
+    """The first failed action. A run that failed without one (e did not converge) shows the
+    failed leaf that ended it, not a loop's condition saying "not yet" at tick 1."""
+    action = trace.first_failure(_action_test(spec))
+    if action is not None or not _run_failed(trace):
+        return action
+    leaves = {node.path for node in spec.walk() if not node.children}
+    return trace.last_failure(lambda path: path in leaves)
 
 
 def ending_failure(trace: Trace, spec: TreeSpec) -> TraceEvent | None:
     """In a failed run, the last failed action: the one that ended it (an earlier failure may
     have been recovered from, as a missed grasp tried again); None if the run did not fail."""
-    if not trace.events or trace.events[-1].status != "FAILURE" or "/" in trace.events[-1].node:
+    if not _run_failed(trace):
         return None
     is_action = _action_test(spec)
     last = trace.last_failure(is_action)
@@ -84,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
     at = next((e.time_s for e in trace.events if e.tick >= tick), 0.0)
     print(f"tick {tick} (t = {at:.3f} s) of {trace.last_tick}")
     if failure is None:
-        print("no node failed in this run")
+        print("no action failed in this run")
     elif failure.tick <= tick:
         print(f"first failure: tick {failure.tick}, t = {failure.time_s:.3f} s, {failure.node}: {failure.message}")
     ending = ending_failure(trace, spec)

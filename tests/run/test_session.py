@@ -15,6 +15,8 @@ from leobt.arms import Arm
 from leobt.backends import registry
 from leobt.backends.base import Capability, Fault
 from leobt.catalog import parse_box, parse_object
+from leobt.geometry.template import spiral_template
+from leobt.perception.synthetic import Rod, render
 from leobt.cli.main import main
 from leobt.run.session import RunOptions, run_packing
 from leobt.run.trace import read_trace
@@ -78,6 +80,25 @@ def test_replay_draws_the_tree_at_a_tick(scenario, tmp_path, scripted_registered
     running = [node for node, status in statuses.items() if status == "RUNNING"]
     assert "pack" in running and all(f"  {statuses[n]}" in out for n in ("pack",))
     assert main(["replay", str(tmp_path / "trace.jsonl"), "--tick", "999999", "--ascii"]) == 2
+
+
+def test_replay_of_a_run_whose_e_did_not_converge_shows_that_not_a_loops_first_not_yet(scenario, tmp_path, capsys,
+                                                                                        scripted_registered):
+    """No action fails: the packed object is seen 25 mm above its layer all along, however often
+    it is pressed, so e stays above tolerance. The replay shows the e_converged that ended the
+    run (a loop's condition failing at tick 1, "972 mm still outside", is control flow)."""
+    template = spiral_template(scenario.box, scenario.leo)
+    raised = template.points.copy()
+    raised[:, 2] += 0.025
+    camera = scenario.camera
+    views = frames(scenario)[:-3] + [render(camera.K, camera.T_box_camera, (camera.height, camera.width),
+                                            [Rod(raised, scenario.leo.section)], box=scenario.box, seed=40)]
+    result = run_packing(RunOptions(tree=TREES / "pack.yaml", scenario=scenario, backend="scripted", out_dir=tmp_path,
+                                    progress=False, backend_options={"frames": views}))
+    assert not result.success and "not converged" in result.report["reason"]
+    assert main(["replay", str(tmp_path / "trace.jsonl"), "--ascii"]) == 0
+    first = next(line for line in capsys.readouterr().out.splitlines() if line.startswith("first failure"))
+    assert "pack/e_converged: not converged" in first
 
 
 def failing(scenario, gui=False, frames=()):
