@@ -3,9 +3,11 @@
 from dataclasses import replace
 
 import numpy as np
+import pybullet as p
 import pytest
 from leobt.arms import Arm
 from leobt.backends.base import CommandState
+from leobt.backends.pybullet.gripper import DRIVE_FORCE_N
 from leobt.catalog import MATERIALS
 from leobt.motion.polyline import distance_to_polyline
 
@@ -160,10 +162,6 @@ def test_the_gripper_holds_its_pose_sideways_but_gives_way_up_above_the_press_fo
     """A UR arm holds its pose sideways up to its safety limit (150 N): a bent rod pushing a
     held gripper 100 N sideways moves it under a millimetre; up and down the drive gives way
     above 20 N, so that Fix presses by contact with at most that force."""
-    import pybullet as p
-
-    from leobt.backends.pybullet.gripper import DRIVE_FORCE_N
-
     backend = make_backend("PEF-360")
     body, client = backend._arms[Arm.LEFT].gripper.body, backend.client
     start = np.array(p.getBasePositionAndOrientation(body, physicsClientId=client)[0])
