@@ -323,7 +323,12 @@ def overbent_end(template: Template, k: int, placing: np.ndarray, params: Refere
     ~110 mm laid just before the end, not the Spiral piece p*_k lies on, so an end on a short
     straight after a semicircle (PEF-558 in 314x232x80) is overbent too, and one just into a
     semicircle less. Where that circle is wider than the box (a straight) p^L stays. The
-    pieces' own centres would move 7 of the 16 relaxing pairs' ends differently; not measured."""
+    pieces' own centres would move 7 of the 16 relaxing pairs' ends differently; not measured.
+    An end on the outer loop against a wall stays too: the wall stops its spring-back, and
+    moved inwards it squeezed the rod: PEF-450 in 270x207x80, its end on its one semicircle 20
+    mm from the +y wall, buckled its first straight 80 mm up off the floor (0 of 5 seeds on
+    MuJoCo; left on the template, 10 of 10). PEF-450 in 314x232x80, its end 43 mm from the
+    walls, springs out of the box unless it is overbent."""
     a, b, c = template.points[[max(k - 20, 0), max(k - 10, 0), k], :2]
     determinant = 2 * (a[0] * (b[1] - c[1]) + b[0] * (c[1] - a[1]) + c[0] * (a[1] - b[1]))
     if abs(determinant) < 1e-12:
@@ -335,13 +340,21 @@ def overbent_end(template: Template, k: int, placing: np.ndarray, params: Refere
     ]) / determinant
     towards = centre - placing[:2]
     radius = float(np.linalg.norm(towards))
-    if radius > template.box.width_m / 2:
+    if radius > template.box.width_m / 2 or _against_wall(template, template.points[k]):
         return placing
     width = template.leo.width_m
     shift = max(0.0, min(width / 2, radius - (width / 2 + params.finger_thickness_m + params.finger_gap_m)))
     moved = np.array(placing, dtype=float)
     moved[:2] += shift * towards / radius
     return moved
+
+
+def _against_wall(template: Template, point: np.ndarray) -> bool:
+    """Whether a centre-line point lies on the outer loop against a wall (within 3/4·d_O of an
+    inner wall, where the template's outer loop lies d_O/2 from it): the wall stops the end's
+    spring-back there, and an end moved inwards only squeezes the rod."""
+    gaps = np.array([template.box.length_m / 2, template.box.width_m / 2]) - np.abs(point[:2])
+    return bool(gaps.min() <= 0.75 * template.leo.width_m)
 
 
 def _fixing_pose(template: Template, frames: np.ndarray, k: int, f: int, p_l: np.ndarray, placing_yaw: float,

@@ -319,14 +319,19 @@ def test_the_end_of_a_relaxing_object_is_placed_half_its_width_inside_its_last_t
     assert bent.fixing == plain.fixing and bent.k == plain.k
 
 
-def test_a_tight_last_turn_leaves_the_jaws_room_and_a_straight_end_or_an_elastic_one_stays():
+def test_a_tight_last_turn_leaves_the_jaws_room_and_a_straight_end_an_elastic_one_or_one_at_a_wall_stays():
     # PEF-972 in 270x207x80 ends on the third semicircle (radius 46.5 mm): the jaws, d_O/2 + a
     # finger + 2 mm across, keep inside it, so p^L moves less than d_O/2
     _, plain = end_refs("PEF-972", "270x207x80", overbend=False)
     _, bent = end_refs("PEF-972", "270x207x80", overbend=True)
     assert 0.001 < np.linalg.norm(bent.placing.position[:2] - plain.placing.position[:2]) < 0.019
-    # PEF-558 in 270x207x80 ends on a straight; SCF, elastic, springs back whatever the jaws did
-    for spec, box in (("PEF-558", "270x207x80"), ("SCF-830", "314x232x80")):
+    # PEF-558 in 270x207x80 ends on a straight; SCF, elastic, springs back whatever the jaws did;
+    # PEF-450 in 270x207x80 ends on its one semicircle against the +y wall, which holds it
+    for spec, box in (("PEF-558", "270x207x80"), ("SCF-830", "314x232x80"), ("PEF-450", "270x207x80")):
         _, plain = end_refs(spec, box, overbend=False)
         _, bent = end_refs(spec, box, overbend=True)
         assert bent.placing == plain.placing
+    # in 314x232x80 PEF-450's end lies on that semicircle 43 mm from the walls: it is overbent
+    _, plain = end_refs("PEF-450", "314x232x80", overbend=False)
+    _, bent = end_refs("PEF-450", "314x232x80", overbend=True)
+    assert np.linalg.norm(bent.placing.position[:2] - plain.placing.position[:2]) == pytest.approx(0.019)
