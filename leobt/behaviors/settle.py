@@ -21,29 +21,49 @@ from leobt.behaviors.base import Leaf
 from leobt.behaviors.motion import GRIPPER_CLEARANCE_M
 from leobt.geometry.frames import frame_yaw, template_frames
 from leobt.geometry.pose import Pose4
-from leobt.geometry.raised import RaisedPlace, most_raised
+from leobt.geometry.raised import RAISED_CELL_M, RaisedPlace, most_raised
 from leobt.geometry.reference_points import ReferenceParameters, gripper_yaw_across, inset_from_walls
+from leobt.geometry.template import Template
+
+
+LIFTED_MARGIN_M = 0.05
+"""An assistant this close below z(t0) or higher is lifted clear of the object, not pressing it."""
 
 
 class _RaisedLeaf(Leaf):
     """Reads the last observation's packed points P and the template; what lies where the
     assistant still presses is left out (the object rises from under a press, and a second
     gripper cannot press there: PEF-600's press went into the assistant's palm). An assistant
-    at home above the box presses nothing, and nothing is left out: a footprint round its home
-    over the −x end hid a tail standing up there from the look after both arms had left."""
+    lifted to z(t0) presses nothing, and nothing is left out: a footprint round its home over
+    the −x end hid a tail standing up there from the look after both arms had left."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {"/perception": Access.READ, "/model": Access.READ, "/assistant": Access.READ}
 
     def raised(self) -> RaisedPlace | None:
-        assert self.context is not None
-        template = self.read("/model").template
+        """The most raised place of the packed points the assistant does not press."""
+        return most_raised(self.unpressed_points(), self.read("/model").template.points, self.context.scenario.leo.width_m)
+
+    def unpressed_points(self) -> np.ndarray:
+        """P (n, 3) less what lies within the assistant's reach while it presses in the box."""
         points = np.asarray(self.read("/perception").inside_points, dtype=float).reshape(-1, 3)
-        backend = self.context.backend
-        assistant = backend.pose(self.read("/assistant"))
-        if assistant.z <= self.context.scenario.box.height_m:  # pressing in the box, not at home above it
-            reach = 2 * backend.gripper_size_m[0] + GRIPPER_CLEARANCE_M
-            points = points[np.linalg.norm(points[:, :2] - assistant.position[:2], axis=1) > reach]
-        return most_raised(points, template.points, self.context.scenario.leo.width_m)
+        pressing = self.assistant_pressing_xy()
+        if pressing is None:
+            return points
+        return points[np.linalg.norm(points[:, :2] - pressing, axis=1) > self.reach_m()]
+
+    def assistant_pressing_xy(self) -> np.ndarray | None:
+        """The assistant's xy while it presses in the box; None when it is up at z(t0), where
+        Leave and Reset take it. Pressing on a rod that stands up, its tool point can stay above
+        the rim (PEF-900 in 270x207x80: 89 mm, the rim at 80)."""
+        assert self.context is not None, "setup() gives the node its context"
+        arm = self.read("/assistant")
+        assistant, home = self.context.backend.pose(arm), self.context.backend.home_pose(arm)
+        return assistant.position[:2] if assistant.z < home.z - LIFTED_MARGIN_M else None
+
+    def reach_m(self) -> float:
+        """How close to the assistant's tool point the other gripper may not come: two body radii and a clearance."""
+        assert self.context is not None, "setup() gives the node its context"
+        return 2 * self.context.backend.gripper_size_m[0] + GRIPPER_CLEARANCE_M
 
 
 class ObjectLiesFlat(_RaisedLeaf):
@@ -64,20 +84,34 @@ class ObjectLiesFlat(_RaisedLeaf):
 
 class PlanPress(_RaisedLeaf):
     """/refs.pressing: x* above the most raised place of the packed object, at its layer's
-    height, the closed jaws across the template, inset from the walls as p^F is."""
+    height, the closed jaws across the template, inset from the walls as p^F is. A place whose
+    inset press would come within the assistant's reach gives way to the next most raised one
+    (PEF-900 in 270x207x80 on MuJoCo: a place 80 mm from the assistant, inset from the −x wall,
+    put the press 62 mm from it, and the palms met)."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {**_RaisedLeaf.KEYS, "/refs": Access.WRITE}
 
     def update(self) -> Status:
-        place = self.raised()
         refs = self.read_optional("/refs")
-        if place is None or refs is None:
-            return self.fail("nothing to press: no packed points or no reference points planned yet")
+        if refs is None:
+            return self.fail("nothing to press: no reference points planned yet")
         template = self.read("/model").template
+        points = self.unpressed_points()
+        pressing = self.assistant_pressing_xy()
+        while (place := most_raised(points, template.points, self.context.scenario.leo.width_m)) is not None:
+            pose = self._press_pose(place, template)
+            if pressing is None or np.linalg.norm(pose.position[:2] - pressing) > self.reach_m():
+                self.write("/refs", dataclasses.replace(refs, pressing=pose))
+                return self.succeed(f"press at {pose}: the object stands {place.excess_m * 1e3:.1f} mm above its layer there")
+            # inset from a wall, the press would come down beside the assistant: the next place
+            points = points[np.linalg.norm(points[:, :2] - place.xy, axis=1) > np.sqrt(2) * RAISED_CELL_M]
+        return self.fail("nothing to press: no packed points clear of the assistant")
+
+    @staticmethod
+    def _press_pose(place: RaisedPlace, template: Template) -> Pose4:
+        """x* above a raised place at its layer's height, the closed jaws across the template, inset from the walls."""
         heading = frame_yaw(template_frames(template.points)[min(place.template_index, template.count - 2)])
         yaw = gripper_yaw_across(heading)
         point = np.array([*place.xy, template.points[place.template_index, 2]])
         point = inset_from_walls(point, yaw, template, ReferenceParameters(), closed=True)
-        pose = Pose4(point[0], point[1], point[2], yaw)
-        self.write("/refs", dataclasses.replace(refs, pressing=pose))
-        return self.succeed(f"press at {pose}: the object stands {place.excess_m * 1e3:.1f} mm above its layer there")
+        return Pose4(point[0], point[1], point[2], yaw)

@@ -15,6 +15,10 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 
+RAISED_CELL_M = 0.02
+"""The side of the top-view cells the packed points are binned in."""
+
+
 @dataclass(frozen=True)
 class RaisedPlace:
     """The most raised cell of the packed object: its centre (x, y), the nearest template
@@ -25,7 +29,7 @@ class RaisedPlace:
     excess_m: float
 
 
-def most_raised(inside_points: np.ndarray, template_points: np.ndarray, width_m: float, cell_m: float = 0.02) -> RaisedPlace | None:
+def most_raised(inside_points: np.ndarray, template_points: np.ndarray, width_m: float, cell_m: float = RAISED_CELL_M) -> RaisedPlace | None:
     """The cell of P (n, 3; z the object's top surface) standing highest above the template's
     layer (template z is the centre line, so the layer's top is z + d_O/2); None without P."""
     points = np.asarray(inside_points, dtype=float).reshape(-1, 3)

@@ -312,7 +312,7 @@ register(NodeType(
         Param("fixing_reach_m", "number", "p^F by the lever: the placed point farthest from p^L within this distance (≤ δ_f, the default: the paper's p^F, δ_f from p^L)", 0.0, minimum=0.0, maximum=1.0, unit="m"),
         Param("jaw_spare_m", "number", "what the open jaws leave beside the object on each side, (opening − d_O)/2 (the simulated grippers open to d_O + 20 mm): a grasp whose open fingers would land on a wall slides across the object, away from it, by up to this less 2 mm", 0.010, minimum=0.0, maximum=0.1, unit="m"),
         Param("clear_packed_turns", "boolean", "for an object whose material relaxes: p^L moved across, by up to a finger's thickness + 2 mm, off a packed turn beside it, so the outer finger does not stand on it (an elastic rod springs back to its own shape, and its end moved inwards bulged onto the outer turn)", False),
-        Param("overbend_end", "boolean", "for an object whose material relaxes: the end cycle's p^L moved towards the centre of its semicircle by d_O/2 (less if the jaws would not fit inside the turn), so that the end, let go, springs back onto the template instead of onto the turn beside it", False),
+        Param("overbend_end", "boolean", "for an object whose material relaxes: the end cycle's p^L moved towards the centre of its semicircle by d_O/2 (less if the jaws would not fit inside the turn; not on a straight, nor on the outer loop against a wall, which stops the spring-back), so that the end, let go, springs back onto the template instead of onto the turn beside it", False),
     ),
     _leaf(PlanReferences), keys=tuple(PlanReferences.KEYS),
 ))
@@ -339,7 +339,7 @@ register(NodeType(
     (Param("tolerance_m", "number", "how far the packed object may stand above its layer (its top d_O above the floor)", 0.012, minimum=0.0, maximum=0.2, unit="m"),), _leaf(ObjectLiesFlat), keys=tuple(ObjectLiesFlat.KEYS),
 ))
 register(NodeType(
-    "plan_press", "action", "Plan a last press (target: press): above the most raised place of the packed object, at its layer's height, closed jaws across the template; FAILURE without packed points.",
+    "plan_press", "action", "Plan a last press (target: press): above the most raised place of the packed object, at its layer's height, closed jaws across the template, clear of the assistant still pressing (a place whose press, inset from a wall, would come within its reach gives way to the next most raised); FAILURE without such a place.",
     (), _leaf(PlanPress), keys=tuple(PlanPress.KEYS),
 ))
 register(NodeType(

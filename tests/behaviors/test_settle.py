@@ -10,6 +10,7 @@ from scripted_backend import ScriptedBackend
 from ticking import run_until_done, tree_from_yaml
 
 from leobt.arms import Arm
+from leobt.behaviors.motion import GRIPPER_CLEARANCE_M
 from leobt.geometry.pose import Pose4
 from leobt.geometry.reference_points import reference_points
 from leobt.geometry.template import spiral_template
@@ -69,14 +70,17 @@ def test_a_raised_bend_fails_the_check_and_the_press_goes_over_it_down_to_the_la
     assert abs(np.cos(press.theta)) > 0.98
 
 
-def test_where_the_assistant_still_presses_nothing_is_pressed_again(scenario, tmp_path):
-    # the object rises from under the assistant's press; a second gripper cannot press there
+@pytest.mark.parametrize("above_rim_m", [None, 0.009])
+def test_where_the_assistant_still_presses_nothing_is_pressed_again(scenario, tmp_path, above_rim_m):
+    # the object rises from under the assistant's press; a second gripper cannot press there,
+    # also when the rod it presses on stands up and keeps its tool point above the rim
     template = spiral_template(scenario.box, scenario.leo)
     bend = int(np.argmin(template.points[:, 0]))
     observed(scenario, packed_top(template, scenario.leo.width_m, bump_at=bend, bump_m=0.04))
     backend = ScriptedBackend(scenario)
     apex = template.points[bend]
-    backend.poses[Arm.RIGHT] = Pose4(apex[0] + 0.02, apex[1], 0.02, 0.0)
+    z = 0.02 if above_rim_m is None else scenario.box.height_m + above_rim_m
+    backend.poses[Arm.RIGHT] = Pose4(apex[0] + 0.02, apex[1], z, 0.0)
     tree = tree_from_yaml("root:\n  object_lies_flat: {tolerance_m: 0.012}\n", tmp_path, backend)
     assert run_until_done(tree, backend)[-1]["object_lies_flat"] == "SUCCESS"
 
@@ -92,3 +96,21 @@ def test_an_assistant_at_home_hides_nothing_below_it(scenario, tmp_path):
     backend.poses[Arm.RIGHT] = Pose4(apex[0] + 0.02, apex[1], scenario.box.height_m + 0.2, 0.0)
     tree = tree_from_yaml("root:\n  object_lies_flat: {tolerance_m: 0.012}\n", tmp_path, backend)
     assert run_until_done(tree, backend)[-1]["object_lies_flat"] == "FAILURE"
+
+
+def test_a_press_that_the_wall_inset_would_bring_beside_the_assistant_goes_to_another_raised_place(scenario, tmp_path):
+    """The −x apex stands raised, and the assistant presses just beyond its reach from the
+    apex's press; inset from the end wall, the most raised place left would bring the press
+    within that reach, so a raised place whose press keeps clear of the assistant is taken."""
+    template = spiral_template(scenario.box, scenario.leo)
+    bend = int(np.argmin(template.points[:, 0]))
+    observed(scenario, packed_top(template, scenario.leo.width_m, bump_at=bend, bump_m=0.04))
+    backend = ScriptedBackend(scenario)
+    run_until_done(tree_from_yaml("root:\n  plan_press\n", tmp_path, backend), backend)
+    at_apex = Blackboard.get("/refs").pressing  # nothing pressed yet: the apex, inset from the wall
+    reach = 2 * backend.gripper_size_m[0] + GRIPPER_CLEARANCE_M
+    backend.poses[Arm.RIGHT] = Pose4(at_apex.x + reach - 0.003, at_apex.y, 0.02, 0.0)
+    run_until_done(tree_from_yaml("root:\n  plan_press\n", tmp_path, backend), backend)
+    press = Blackboard.get("/refs").pressing
+    assert np.linalg.norm(press.position[:2] - backend.poses[Arm.RIGHT].position[:2]) > reach
+    assert np.linalg.norm(press.position[:2] - template.points[bend, :2]) < 0.06  # still on the raised bend
