@@ -85,9 +85,11 @@ class ObjectLiesFlat(_RaisedLeaf):
 class PlanPress(_RaisedLeaf):
     """/refs.pressing: x* above the most raised place of the packed object, at its layer's
     height, the closed jaws across the template, inset from the walls as p^F is. A place whose
-    inset press would come within the assistant's reach gives way to the next most raised one
-    (PEF-900 in 270x207x80 on MuJoCo: a place 80 mm from the assistant, inset from the −x wall,
-    put the press 62 mm from it, and the palms met)."""
+    inset press would come down less than two gripper radii from the assistant gives way to the
+    next most raised one (PEF-900 in 270x207x80 on MuJoCo: a place 87 mm from the assistant,
+    inset from the −x wall, put the press 62 mm from it, and the palms, 47 mm in radius, met).
+    The raised places themselves are taken beyond the reach that also keeps a path's clearance;
+    a press that comes straight down needs only the radii (SCF-830 in 314x232x80: 107 mm)."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {**_RaisedLeaf.KEYS, "/refs": Access.WRITE}
 
@@ -100,10 +102,10 @@ class PlanPress(_RaisedLeaf):
         pressing = self.assistant_pressing_xy()
         while (place := most_raised(points, template.points, self.context.scenario.leo.width_m)) is not None:
             pose = self._press_pose(place, template)
-            if pressing is None or np.linalg.norm(pose.position[:2] - pressing) > self.reach_m():
+            if pressing is None or np.linalg.norm(pose.position[:2] - pressing) > 2 * self.context.backend.gripper_size_m[0]:
                 self.write("/refs", dataclasses.replace(refs, pressing=pose))
                 return self.succeed(f"press at {pose}: the object stands {place.excess_m * 1e3:.1f} mm above its layer there")
-            # inset from a wall, the press would come down beside the assistant: the next place
+            # inset from a wall, the press would come down onto the assistant's palm: the next place
             points = points[np.linalg.norm(points[:, :2] - place.xy, axis=1) > np.sqrt(2) * RAISED_CELL_M]
         return self.fail("nothing to press: no packed points clear of the assistant")
 

@@ -98,19 +98,28 @@ def test_an_assistant_at_home_hides_nothing_below_it(scenario, tmp_path):
     assert run_until_done(tree, backend)[-1]["object_lies_flat"] == "FAILURE"
 
 
-def test_a_press_that_the_wall_inset_would_bring_beside_the_assistant_goes_to_another_raised_place(scenario, tmp_path):
-    """The −x apex stands raised, and the assistant presses just beyond its reach from the
-    apex's press; inset from the end wall, the most raised place left would bring the press
-    within that reach, so a raised place whose press keeps clear of the assistant is taken."""
+@pytest.mark.parametrize("from_palms_m", [-0.002, 0.005])
+def test_a_press_that_the_wall_inset_would_bring_onto_the_assistant_goes_to_another_raised_place(scenario, tmp_path, from_palms_m):
+    """A tail's end propped up in the −x, −y corner stands highest, beyond the assistant's
+    reach; inset from both walls, its press would come down just closer than two gripper radii
+    from the assistant (then another place is pressed), or just farther (then it is pressed:
+    coming straight down, the palms need no path clearance)."""
     template = spiral_template(scenario.box, scenario.leo)
-    bend = int(np.argmin(template.points[:, 0]))
-    observed(scenario, packed_top(template, scenario.leo.width_m, bump_at=bend, bump_m=0.04))
+    top = packed_top(template, scenario.leo.width_m)
+    corner = np.array([-scenario.box.length_m / 2 + 0.0005, -scenario.box.width_m / 2 + 0.0005])
+    end = np.column_stack([corner + np.stack(np.meshgrid(*[np.linspace(0, 0.004, 4)] * 2), -1).reshape(-1, 2),
+                           np.full(16, 0.09)])  # the end's top, 90 mm up in the corner
+    observed(scenario, np.vstack([top, end]))
     backend = ScriptedBackend(scenario)
     run_until_done(tree_from_yaml("root:\n  plan_press\n", tmp_path, backend), backend)
-    at_apex = Blackboard.get("/refs").pressing  # nothing pressed yet: the apex, inset from the wall
-    reach = 2 * backend.gripper_size_m[0] + GRIPPER_CLEARANCE_M
-    backend.poses[Arm.RIGHT] = Pose4(at_apex.x + reach - 0.003, at_apex.y, 0.02, 0.0)
+    at_corner = Blackboard.get("/refs").pressing  # nothing pressed yet: the corner, inset from both walls
+    assert np.linalg.norm(at_corner.position[:2] - corner) > 0.02
+    palms = 2 * backend.gripper_size_m[0]
+    away = (at_corner.position[:2] - corner) / np.linalg.norm(at_corner.position[:2] - corner)
+    assistant = at_corner.position[:2] + (palms + from_palms_m) * away
+    assert np.linalg.norm(end[:, :2] - assistant, axis=1).min() > palms + GRIPPER_CLEARANCE_M  # beyond its reach
+    backend.poses[Arm.RIGHT] = Pose4(assistant[0], assistant[1], 0.02, 0.0)
     run_until_done(tree_from_yaml("root:\n  plan_press\n", tmp_path, backend), backend)
     press = Blackboard.get("/refs").pressing
-    assert np.linalg.norm(press.position[:2] - backend.poses[Arm.RIGHT].position[:2]) > reach
-    assert np.linalg.norm(press.position[:2] - template.points[bend, :2]) < 0.06  # still on the raised bend
+    assert np.linalg.norm(press.position[:2] - assistant) > palms
+    assert (press == at_corner) == (from_palms_m > 0)
