@@ -124,38 +124,51 @@ root:
                                           - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
                                           - observe: {history: replace}
                       - success
-      - sequence:
-          name: clear-view
-          children:
-            - movement: {arm: active, gripper: keep, primitive: reset}
-            - movement: {arm: assistant, gripper: keep, primitive: leave}
-            - movement: {arm: assistant, gripper: open, primitive: reset}
-      - retry:
-          name: final-look
-          attempts: 3
-          child: observe
-      - selector:
-          name: flat-when-free
-          memory: true
-          children:  # more presses if the object stands up once nothing holds it
-            - loop_until:
-                name: flat-free-loop
-                max_iterations: 3
-                condition: {object_lies_flat: {tolerance_m: 0.002}}
-                child:
-                  sequence:
-                    name: press-when-free
-                    children:
-                      - subtree: {file: press.yaml}
-                      - movement: {arm: active, gripper: keep, primitive: reset}
-                      - retry:
-                          name: look-when-free
-                          attempts: 8
-                          child:
-                            sequence:
-                              name: still-when-free
-                              children:
-                                - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
-                                - observe: {history: replace}
-            - success
+                - selector:
+                    name: finish-if-inside
+                    memory: true
+                    children:  # part of the object pushed out by a press: the next round lays it at once
+                      - inverter: {child: nothing_outside_box}
+                      - sequence:
+                          name: finish
+                          children:  # out of the camera's view, a last look, and presses while it stands up
+                            - sequence:
+                                name: clear-view
+                                children:
+                                  - movement: {arm: active, gripper: keep, primitive: reset}
+                                  - movement: {arm: assistant, gripper: keep, primitive: leave}
+                                  - movement: {arm: assistant, gripper: open, primitive: reset}
+                            - retry:
+                                name: final-look
+                                attempts: 3
+                                child: observe
+                            - selector:
+                                name: flat-when-free
+                                memory: true
+                                children:  # more presses if the object stands up once nothing holds it
+                                  - loop_until:
+                                      name: flat-free-loop
+                                      max_iterations: 3
+                                      condition:
+                                        selector:
+                                          name: flat-or-out-when-free
+                                          children:  # flat; or part of it outside once nothing holds it: another round lays it
+                                            - object_lies_flat: {tolerance_m: 0.002}
+                                            - inverter: {child: nothing_outside_box}
+                                      child:
+                                        sequence:
+                                          name: press-when-free
+                                          children:
+                                            - subtree: {file: press.yaml}
+                                            - movement: {arm: active, gripper: keep, primitive: reset}
+                                            - retry:
+                                                name: look-when-free
+                                                attempts: 8
+                                                child:
+                                                  sequence:
+                                                    name: still-when-free
+                                                    children:
+                                                      - object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}
+                                                      - observe: {history: replace}
+                                  - success
       - e_converged: {tolerance: 0.25}

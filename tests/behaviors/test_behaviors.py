@@ -192,7 +192,8 @@ def test_pack_presses_again_while_the_free_object_stands_up(scenario, tmp_path, 
     tree = tree_from_yaml(f"root:\n  subtree: {{file: {TREES / 'pack.yaml'}}}\n", tmp_path, backend)
     history = run_until_done(tree, backend)
     assert history[-1]["pack"] == "SUCCESS", tree.root.tip().feedback_message
-    pressing = [tick.get("pack/flat-when-free/flat-free-loop/press-when-free") for tick in history]
+    pressing = [tick.get("pack/rounds/round/finish-if-inside/finish/flat-when-free/flat-free-loop/press-when-free")
+                for tick in history]
     assert sum(now == "SUCCESS" != before for before, now in zip(pressing, pressing[1:])) == presses
     calls = [call for call in backend.calls if call[0] != "capture"]
     clear_view = [motion(R), motion(L), gripper(L, "open"), motion(L)]
@@ -237,6 +238,38 @@ def test_pack_runs_another_round_of_cycles_when_a_press_pushes_part_of_the_objec
     assert calls == GRASP + PLACE + RELEASE + CHANGE + swapped + press + GRASP + PLACE + RELEASE + clear_view
     assert backend.captures == 1 + 3 + 3 + 3 + 3 + 3 + 1
     assert Blackboard.get("/active") == L
+
+
+def test_pack_runs_another_round_when_the_final_look_sees_part_of_the_object_out(scenario, tmp_path):
+    """The look after cycle 2 sees the object packed and flat, the assistant still pressing;
+    once both arms have left, the final look sees its tail sprung out over the −x wall
+    (PEF-700 in 300x220x80 on MuJoCo: its end over the +x, +y corner's rim). No press when
+    free: Left, nearer to the tail, takes the active role, cycle 3 lays it, and the view is
+    cleared and the last look taken again."""
+    template = spiral_template(scenario.box, scenario.leo)
+    camera, d = scenario.camera, scenario.leo.width_m
+    packed = template.points[template.arclength <= 0.75]
+    tail = np.column_stack([np.linspace(packed[-1, 0], -0.45, 40), np.full(40, packed[-1, 1])])
+    sprung_out = drape_over_rim(np.vstack([packed[:, :2], tail[1:]]), scenario.box, d)
+    shape = (camera.height, camera.width)
+    rods = [sprung_out] + [template.points] * 4
+    views = frames(scenario) + [render(camera.K, camera.T_box_camera, shape, [Rod(rod, scenario.leo.section)],
+                                       box=scenario.box, seed=40 + k) for k, rod in enumerate(rods)]
+    backend = ScriptedBackend(scenario, frames=views)
+    tree = tree_from_yaml(f"root:\n  subtree: {{file: {TREES / 'pack.yaml'}}}\n", tmp_path, backend)
+    history = run_until_done(tree, backend)
+    assert history[-1]["pack"] == "SUCCESS", tree.root.tip().feedback_message
+    assert Blackboard.get("/cycle") == 3 and Blackboard.get("/active") == L
+    calls = [call for call in backend.calls if call[0] != "capture"]
+    swapped = [(name, {L: R, R: L}.get(arm, arm), detail) for name, arm, detail in GRASP + PLACE + RELEASE]
+    clear_view_right = [motion(R), motion(L), gripper(L, "open"), motion(L)]  # Right active in cycle 2
+    clear_view_left = [motion(L), motion(R), gripper(R, "open"), motion(R)]  # Left active in cycle 3
+    assert calls == (GRASP + PLACE + RELEASE + CHANGE + swapped + clear_view_right
+                     + GRASP + PLACE + RELEASE + clear_view_left)
+    # the cycles' looks, the final look (tail out), cycle 3's look, the final look again
+    assert backend.captures == 1 + 3 + 3 + 3 + 1 + 3 + 1
+    final = Blackboard.get("/history")[-1]
+    assert abs(final.e - d / 2) <= 0.25 * d / 2
 
 
 class MissesFirstGrasp(ScriptedBackend):

@@ -42,7 +42,11 @@ def test_pack_is_the_papers_loop_over_the_four_behaviors():
     rounds = spec.node("pack/rounds")  # cycles, then presses; again if a press pushed part of it out
     assert rounds.type == "loop_until" and rounds.children[0].type == "nothing_outside_box"
     assert [child.name for child in spec.node("pack/rounds/round").children] == [
-        "choose_active_arm", "roles", "cycles", "flatten-if-needed"]
+        "choose_active_arm", "roles", "cycles", "flatten-if-needed", "finish-if-inside"]
+    # nothing outside: clear the view, a last look, presses while it stands up; seen outside
+    # after that, the round ends and another lays it
+    assert [child.name for child in spec.node("pack/rounds/round/finish-if-inside/finish").children] == [
+        "clear-view", "final-look", "flat-when-free"]
     loop = spec.node("pack/rounds/round/cycles")
     assert loop.type == "loop_until" and loop.children[0].type == "nothing_outside_box"
     cycle = [child.name for child in spec.node("pack/rounds/round/cycles/cycle").children]
