@@ -18,10 +18,11 @@ doc: >
   are free, so no handover), up to three rounds. Part of the object may stand up only once the
   assistant's press is lifted (PEF-600 in 270x207x80: a straight tail against the +x wall bows
   up 49 mm): while the look finds it raised more than 2 mm, the active arm presses and looks
-  again, up to three times, and the last look gives the final e. An end springing back as its
-  jaws open lifts the outer turns 5-8 mm, wedged between the wall and the next turn, and each
-  lifted millimetre adds to e (PEF-972 in 270x207x80: e 23.5 mm after one press, 19.7 after
-  three).
+  again, up to three times, and the last look gives the final e; when that look sees part of
+  the object outside (PEF-700 in 300x220x80: its end sprang out over the rim once both arms
+  had left), another round lays it. An end springing back as its jaws open lifts the outer
+  turns 5-8 mm, wedged between the wall and the next turn, and each lifted millimetre adds to e
+  (PEF-972 in 270x207x80: e 23.5 mm after one press, 19.7 after three).
 defaults:
   delta_h_m: 0.08     # Δh, Hover's height above a reference
   delta_f_m: 0.012    # Δf, Fix's height above the centre line z* (a PEF-38 rod's top is at 0.019)
