@@ -139,17 +139,23 @@ def test_a_lost_connection_stops_the_other_arm_and_names_the_lost_one(real_backe
 def test_ctrl_c_stops_every_arm_and_a_second_one_interrupts(real_backend):
     import signal
 
-    backend, fakes = real_backend()
-    for arm in Arm:
-        move(backend, arm, [0.0, 0.05, -0.05, 0.0])
-    backend.step()
-    signal.raise_signal(signal.SIGINT)
-    assert "interrupted by Ctrl-C" in backend.fault().message
-    for arm in Arm:
-        assert fakes.arms[arm].control.names()[-1] == "servoStop"
-        assert "interrupted by Ctrl-C" in backend.command_status(arm).reason
-    with pytest.raises(KeyboardInterrupt):
+    # Python's own Ctrl-C handler, as in a terminal: a shell starts a background job with
+    # SIGINT ignored, and the backend would then hand a second Ctrl-C back to "ignore"
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        backend, fakes = real_backend()
+        for arm in Arm:
+            move(backend, arm, [0.0, 0.05, -0.05, 0.0])
+        backend.step()
         signal.raise_signal(signal.SIGINT)
+        assert "interrupted by Ctrl-C" in backend.fault().message
+        for arm in Arm:
+            assert fakes.arms[arm].control.names()[-1] == "servoStop"
+            assert "interrupted by Ctrl-C" in backend.command_status(arm).reason
+        with pytest.raises(KeyboardInterrupt):
+            signal.raise_signal(signal.SIGINT)
+    finally:
+        signal.signal(signal.SIGINT, before)
 
 
 def test_close_ends_the_scripts_and_restores_the_ctrl_c_handler(real_backend):
