@@ -39,9 +39,11 @@ class _RaisedLeaf(Leaf):
 
     KEYS: ClassVar[Mapping[str, Access]] = {"/perception": Access.READ, "/model": Access.READ, "/assistant": Access.READ}
 
-    def raised(self) -> RaisedPlace | None:
-        """The most raised place of the packed points the assistant does not press."""
-        return most_raised(self.unpressed_points(), self.read("/model").template.points, self.context.scenario.leo.width_m)
+    def raised(self, points: np.ndarray | None = None) -> RaisedPlace | None:
+        """The most raised place of ``points`` (by default the packed points the assistant does not press)."""
+        assert self.context is not None, "setup() gives the node its context"
+        points = self.unpressed_points() if points is None else points
+        return most_raised(points, self.read("/model").template.points, self.context.scenario.leo.width_m)
 
     def unpressed_points(self) -> np.ndarray:
         """P (n, 3) less what lies within the assistant's reach while it presses in the box."""
@@ -60,10 +62,14 @@ class _RaisedLeaf(Leaf):
         assistant, home = self.context.backend.pose(arm), self.context.backend.home_pose(arm)
         return assistant.position[:2] if assistant.z < home.z - LIFTED_MARGIN_M else None
 
-    def reach_m(self) -> float:
-        """How close to the assistant's tool point the other gripper may not come: two body radii and a clearance."""
+    def palms_apart_m(self) -> float:
+        """Two gripper body radii: closer than this to the assistant's tool point, the palms meet."""
         assert self.context is not None, "setup() gives the node its context"
-        return 2 * self.context.backend.gripper_size_m[0] + GRIPPER_CLEARANCE_M
+        return 2 * self.context.backend.gripper_size_m[0]
+
+    def reach_m(self) -> float:
+        """How close to the assistant's tool point the other gripper may not come on a path: the palms and a clearance."""
+        return self.palms_apart_m() + GRIPPER_CLEARANCE_M
 
 
 class ObjectLiesFlat(_RaisedLeaf):
@@ -100,9 +106,9 @@ class PlanPress(_RaisedLeaf):
         template = self.read("/model").template
         points = self.unpressed_points()
         pressing = self.assistant_pressing_xy()
-        while (place := most_raised(points, template.points, self.context.scenario.leo.width_m)) is not None:
+        while (place := self.raised(points)) is not None:
             pose = self._press_pose(place, template)
-            if pressing is None or np.linalg.norm(pose.position[:2] - pressing) > 2 * self.context.backend.gripper_size_m[0]:
+            if pressing is None or np.linalg.norm(pose.position[:2] - pressing) > self.palms_apart_m():
                 self.write("/refs", dataclasses.replace(refs, pressing=pose))
                 return self.succeed(f"press at {pose}: the object stands {place.excess_m * 1e3:.1f} mm above its layer there")
             # inset from a wall, the press would come down onto the assistant's palm: the next place
