@@ -113,7 +113,7 @@ class ReferenceParameters:
     wall_thickness_m: float = WALL_THICKNESS_M
     grasp_slide_m: float = 0.10  # how far along the object p^G (and p^L with it) may move to find room
     grippers_apart_m: float = 0.0  # least distance between the inset p^L and p^F: two gripper body radii
-    clear_packed_turns: bool = False  # a relaxing object's p^L moved off a packed turn beside it (clear_of_packed_turns)
+    clear_packed_turns: bool = False  # p^L moved off a packed turn beside it (clear_of_packed_turns): a relaxing object's, an elastic one's end held on a turn (holds_a_turn)
     overbend_end: bool = False  # a relaxing object's end placed inside its last turn (overbent_end)
 
 
@@ -263,6 +263,22 @@ def clear_of_packed_turns(template: Template, k: int, theta: float, params: Refe
     return point
 
 
+def holds_a_turn(template: Template, frames: np.ndarray, k: int, params: ReferenceParameters) -> bool:
+    """Whether jaws closed at p*_k hold part of a semicircle: the template's tangent turns
+    within half a jaw's length behind p*_k (more than 1°), where a straight does not turn.
+
+    An elastic object's end is moved off a packed turn only there. Held on a turn with the
+    outer finger on the first straight's top, the bent end is let go 35 mm up and springs onto
+    that straight (SCF-900 in 314x232x80 on MuJoCo, its end where the last turn meets the inner
+    straight: e 24.5 mm on 5 of 5 seeds); laid on the floor beside it, it stays (5 of 5).
+    Moved inwards on a straight, the end swings back outwards once let go, past the template
+    onto the first straight (SCF-972 in 314x232x80: 0 of 6 seeds, e 30-31 mm), where held up
+    and let go it falls beside it on 6 of 10."""
+    behind = int(np.searchsorted(template.arclength, template.arclength[k] - params.jaw_length_m / 2))
+    turned = frame_yaw(frames[k]) - frame_yaw(frames[min(behind, k)])
+    return abs(wrap_angle(turned)) > np.radians(1.0)
+
+
 def reference_points(
     template: Template,
     s: int,
@@ -291,7 +307,7 @@ def reference_points(
     placing_yaw = _yaw_at(frames, k)
     is_end = k == end_index(template, params.end_margin_m)
     target = template.points[k]
-    if params.clear_packed_turns and template.leo.material.relaxes:
+    if params.clear_packed_turns and (template.leo.material.relaxes or (is_end and holds_a_turn(template, frames, k, params))):
         target = clear_of_packed_turns(template, k, placing_yaw, params)
     p_l = inset_from_walls(target, placing_yaw, template, params)
     f, p_f, fixing_yaw = _fixing_pose(template, frames, k, f, p_l, placing_yaw, params, target[:2] - template.points[k, :2])

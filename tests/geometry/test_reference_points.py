@@ -281,7 +281,7 @@ def test_a_placing_point_beside_a_packed_turn_moves_off_it_until_the_outer_finge
 
 def test_only_a_relaxing_objects_placing_point_clears_packed_turns():
     """With clear_packed_turns, PEF (which relaxes) gets a p^L off the template beside a packed
-    turn; SCF of the same length (elastic) keeps the template's."""
+    turn; SCF of the same length (elastic) keeps the template's (before its end cycle)."""
     box = parse_box("270x207x80")
     params = dataclasses.replace(ReferenceParameters(), clear_packed_turns=True)
     shifts = {}
@@ -292,6 +292,25 @@ def test_only_a_relaxing_objects_placing_point_clears_packed_turns():
         shifts[spec] = float(np.linalg.norm(refs.placing.position[:2] - inset_from_walls(
             template.points[refs.k], refs.placing.theta, template, params)[:2]))
     assert shifts["PEF-972"] > 0.005 and shifts["SCF-972"] == 0.0
+
+
+@pytest.mark.parametrize("box_spec, on_a_turn", [("314x232x80", True), ("300x220x80", False)])
+def test_an_elastic_objects_end_held_on_a_turn_clears_the_packed_turn_and_one_on_a_straight_stays(box_spec, on_a_turn):
+    """SCF-900's end cycle: in 314x232x80 its p^L lies where the last semicircle meets the
+    inner straight, the jaws partly on the turn, and moves 10 mm off the first straight beside
+    it; in 300x220x80 it lies on the straight and keeps the template's point."""
+    template = spiral_template(parse_box(box_spec), parse_object("SCF-900"))
+    params = dataclasses.replace(ReferenceParameters(), clear_packed_turns=True)
+    s = int(np.searchsorted(template.arclength, template.length_m - 0.1))
+    refs = reference_points(template, s, straight_skeleton(0.2), Arm.RIGHT, params, previous_k=s - 1)
+    assert refs.is_end
+    on_template = inset_from_walls(template.points[refs.k], refs.placing.theta, template, params)
+    shift = float(np.linalg.norm(refs.placing.position[:2] - on_template[:2]))
+    if on_a_turn:
+        assert shift == pytest.approx(params.finger_thickness_m + params.finger_gap_m, abs=1e-3)
+        assert refs.placing.y > on_template[1]  # away from the first straight along the −y wall
+    else:
+        assert shift == 0.0
 
 
 def end_refs(spec: str, box_spec: str, overbend: bool):
