@@ -123,7 +123,11 @@ def perceive(frame: DepthFrame, box: Box, config: PerceptionConfig = PerceptionC
     out = ~down_inside
     remap = np.where(out, np.cumsum(out) - 1, -1)  # raw points outside whose voxel is inside: −1
     skeleton, unfit = _skeleton(down[out], points[~inside], remap[voxel[~inside]], footprint[~inside], frame.camera_position[:2], box, config)
-    minimum = 3 if skeleton is not None and skeleton.method == "stub" else config.min_sections + 2  # a stub is straight
+    # A stub is straight, and so is any outside part shorter than a stub's reach: the end of a
+    # rod lying along a wall's rim, a sliver over it wider than it sticks out, gives the graph
+    # a few sections only (PUF-700 in 300x220x80 on MuJoCo: 30 mm along the +x rim, 12 mm out).
+    short = skeleton is not None and (skeleton.method == "stub" or skeleton.length_m < config.stub_max_m)
+    minimum = 3 if short else config.min_sections + 2
     if skeleton is None or len(skeleton.points) < minimum:
         return Perception(False, "too few object points outside the box to form a skeleton", polar_unfit=unfit, **split)
     first, last = skeleton.points[0, :2], skeleton.points[-1, :2]

@@ -140,3 +140,22 @@ def test_a_short_end_left_outside_is_a_straight_stub(box):
     error = np.degrees(np.arccos(np.dot(chord / np.linalg.norm(chord), [np.cos(heading), np.sin(heading)])))
     assert error < 8.0
     assert np.linalg.norm(result.skeleton[-1, :2] - line[-1, :2]) < 0.012
+
+
+def test_an_end_lying_along_a_rim_is_a_short_skeleton_to_its_free_end(box):
+    """PUF-700's end climbs along the +x wall onto its rim: what the camera sees beyond the wall
+    is a sliver 40-50 mm along the rim and 9 mm out, too few sections for the graph's usual
+    minimum. It is still a skeleton, along the rim, ordered to the object's free end."""
+    leo = parse_object("PUF-700")
+    lx, ly = box.length_m / 2, box.width_m / 2
+    floor = np.column_stack([np.full(50, lx - 0.03), np.linspace(-0.12, -0.02, 50), np.full(50, leo.width_m / 2)])
+    t = np.linspace(0, 1, 40)[1:]
+    climb = np.column_stack([lx - 0.03 + 0.026 * t, -0.02 + (ly + 0.015) * t, leo.width_m / 2 + box.height_m * np.minimum(1.2 * t, 1)])
+    line = np.vstack([floor, climb])
+    for seed in (1, 2):  # frames whose sliver gives the graph 3-5 sections
+        result = perceive(frame_of(line, "PUF-700", seed=seed), box)
+        assert result.ok, result.reason
+        assert 3 <= len(result.skeleton) < PerceptionConfig().min_sections + 2
+        chord = result.skeleton[-1, :2] - result.skeleton[0, :2]
+        assert chord[1] > 2 * abs(chord[0])  # along the rim, towards +y
+        assert np.linalg.norm(result.skeleton[-1, :2] - line[-1, :2]) < 0.015
