@@ -275,7 +275,7 @@ def holds_a_turn(template: Template, frames: np.ndarray, k: int, params: Referen
     onto the first straight (SCF-972 in 314x232x80: 0 of 6 seeds, e 30-31 mm), where held up
     and let go it falls beside it on 6 of 10."""
     behind = int(np.searchsorted(template.arclength, template.arclength[k] - params.jaw_length_m / 2))
-    turned = frame_yaw(frames[k]) - frame_yaw(frames[min(behind, k)])
+    turned = frame_yaw(frames[k]) - frame_yaw(frames[behind])  # behind ≤ k: arclength rises
     return abs(wrap_angle(turned)) > np.radians(1.0)
 
 
