@@ -167,15 +167,13 @@ def fingers_touch_capsules(rod: RodDiscretization, options: MuJoCoOptions) -> bo
 
 
 def _round_segment(body: ET.Element, rod: RodDiscretization, k: int, **attributes: str) -> None:
-    """A capsule along segment k; the end segments' caps end exactly at the object's ends, as
-    the guards and the PyBullet chain model them."""
-    length, radius = rod.segment_length_m, rod.radius_m
-    near, far = (radius if k == 0 else 0.0), (length - radius if k == rod.segments - 1 else length)
+    """A capsule along segment k whose caps never reach past the object's ends, as the guards
+    and the PyBullet chain model them (``RodDiscretization.capsule_axis``)."""
+    near, far = rod.capsule_axis(k)
     if far - near > 1e-6:
-        _sub(body, "geom", type_="capsule", fromto=_f(near, 0, 0, far, 0, 0), size=_f(radius), **attributes)
-    else:  # an end segment shorter than the radius: its end is a ball
-        _sub(body, "geom", type_="sphere", pos=_f(radius if k == 0 else length - radius, 0, 0), size=_f(radius),
-             **attributes)
+        _sub(body, "geom", type_="capsule", fromto=_f(near, 0, 0, far, 0, 0), size=_f(rod.radius_m), **attributes)
+    else:  # a segment shorter than the radius next to an end: a ball there
+        _sub(body, "geom", type_="sphere", pos=_f(near, 0, 0), size=_f(rod.radius_m), **attributes)
 
 
 def self_contact_reach(rod: RodDiscretization) -> int:

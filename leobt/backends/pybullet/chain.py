@@ -68,17 +68,16 @@ class RodChain:
         self.rod = rod
         n, length = rod.segments, rod.segment_length_m
         self.fixed_base = fixed_base
-        collision, visual = self._segment_shapes(color, end=False)
-        end_collision, end_visual = self._segment_shapes(color, end=True)
-        first_collision, first_visual = self._segment_shapes(color, end=True, first=True)
+        self._shapes: dict[tuple, tuple[int, int]] = {}
+        shapes = [self._segment_shapes(color, k) for k in range(n)]
         inertia = rod.scaled_inertia()
         masses, collisions, visuals, positions, parents, axes, inertial_positions, inertias = [], [], [], [], [], [], [], []
         # createMultiBody derives inertias from the collision shapes; the real ones are set below.
         for i in range(1, n):
             # Intermediate link at the joint, then the segment whose link frame is at its start.
             masses += [INTERMEDIATE_MASS_KG, rod.segment_mass_kg]
-            collisions += [-1, end_collision if i == n - 1 else collision]
-            visuals += [-1, end_visual if i == n - 1 else visual]
+            collisions += [-1, shapes[i][0]]
+            visuals += [-1, shapes[i][1]]
             positions += [[length / 2 if i == 1 else length, 0.0, 0.0], [0.0, 0.0, 0.0]]
             parents += [2 * i - 2, 2 * i - 1]
             axes += [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
@@ -88,8 +87,8 @@ class RodChain:
         centre = (nodes[0] + nodes[1]) / 2
         self.body = p.createMultiBody(
             baseMass=0.0 if fixed_base else rod.segment_mass_kg,
-            baseCollisionShapeIndex=first_collision,
-            baseVisualShapeIndex=first_visual,
+            baseCollisionShapeIndex=shapes[0][0],
+            baseVisualShapeIndex=shapes[0][1],
             basePosition=centre.tolist(),
             baseOrientation=Rotation.from_matrix(base_rotation).as_quat().tolist(),
             linkMasses=masses,
@@ -127,33 +126,38 @@ class RodChain:
         self._relaxing = RelaxingRests(relaxation, n - 1, 2) if active else None
         self._dt = dt
 
-    def _segment_shapes(self, color, *, end: bool, first: bool = False) -> tuple[int, int]:
-        """Collision and visual shapes of a segment in its link frame (which starts at the joint).
+    def _segment_shapes(self, color, k: int) -> tuple[int, int]:
+        """Collision and visual shapes of segment k in its link frame (which starts at the joint;
+        the base's, segment 0's, is at its centre), made once per distinct shape.
 
-        Inner segments carry a capsule whose cylinder spans the whole segment, so the chain's
-        surface is smooth across joints; an end segment's capsule is shortened so its cap ends
-        exactly at the object's end. A square section is a box of the real size.
+        A round segment carries a capsule whose cylinder spans the whole segment, so the chain's
+        surface is smooth across joints, shortened near the ends so that no cap reaches past
+        the object's end (``RodDiscretization.capsule_axis``). A square section is a box of the
+        real size.
         """
         rod, c = self.rod, self.client
         length, radius = rod.segment_length_m, rod.radius_m
-        start = -length / 2 if first else 0.0  # the base's frame is at its centre
-        along = Rotation.from_euler("y", 90, degrees=True).as_quat().tolist()
+        start = -length / 2 if k == 0 else 0.0
+        if rod.leo.section.shape is Shape.SQUARE:
+            key = ("box", start)
+        else:
+            near, far = rod.capsule_axis(k)
+            key = ("capsule", start, near, far)
+        if key in self._shapes:
+            return self._shapes[key]
         if rod.leo.section.shape is Shape.SQUARE:
             half = [length / 2, radius, radius]
             offset = [start + length / 2, 0.0, 0.0]
             collision = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, collisionFramePosition=offset, physicsClientId=c)
             visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half, visualFramePosition=offset, rgbaColor=color, physicsClientId=c)
-            return collision, visual
-        height = max(length - radius, 0.0) if end else length
-        if end:
-            centre = (length - radius - height / 2) if not first else (radius + height / 2)
         else:
-            centre = length / 2
-        offset = [start + centre, 0.0, 0.0]
-        collision = p.createCollisionShape(p.GEOM_CAPSULE, radius=radius, height=height, collisionFramePosition=offset,
-                                           collisionFrameOrientation=along, physicsClientId=c)
-        visual = p.createVisualShape(p.GEOM_CAPSULE, radius=radius, length=height, visualFramePosition=offset,
-                                     visualFrameOrientation=along, rgbaColor=color, physicsClientId=c)
+            along = Rotation.from_euler("y", 90, degrees=True).as_quat().tolist()
+            offset = [start + (near + far) / 2, 0.0, 0.0]
+            collision = p.createCollisionShape(p.GEOM_CAPSULE, radius=radius, height=far - near, collisionFramePosition=offset,
+                                               collisionFrameOrientation=along, physicsClientId=c)
+            visual = p.createVisualShape(p.GEOM_CAPSULE, radius=radius, length=far - near, visualFramePosition=offset,
+                                         visualFrameOrientation=along, rgbaColor=color, physicsClientId=c)
+        self._shapes[key] = (collision, visual)
         return collision, visual
 
     def _exclude_neighbours(self) -> None:

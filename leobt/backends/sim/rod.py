@@ -132,6 +132,22 @@ class RodDiscretization:
         """
         return 1.5 * math.sqrt(self.joint_inertia_kgm2 / (2 * self.joint_stiffness_nm_per_rad))
 
+    def capsule_axis(self, k: int) -> tuple[float, float]:
+        """Where segment k's round surface has its capsule axis, from a to b along the segment
+        (0 at its first joint, ℓ at its second; a == b is a ball). The capsule's caps reach r
+        beyond a and b, so near an end the axis is shortened until the cap ends at the object's
+        end: with r > ℓ (the 98 mm pillow in 30 mm segments) the capsules of the end segments'
+        neighbours reached 19 mm past the ends, and the object looked and collided 6 % long."""
+        if not 0 <= k < self.segments:
+            raise ValueError(f"segment {k} is not in 0..{self.segments - 1}")
+        length, radius = self.segment_length_m, self.radius_m
+        lowest, highest = radius - k * length, (self.segments - k) * length - radius
+        start, stop = max(0.0, lowest), min(length, highest)
+        if start <= stop:
+            return start, stop
+        centre = min(max(length / 2, lowest), highest) if lowest <= highest else (lowest + highest) / 2
+        return centre, centre
+
     def angular_damping(self, unscaled: float) -> float:
         """Angular damping for the scaled inertia: the unscaled coefficient / Is (same drag)."""
         return unscaled / self.inertia_scale

@@ -16,8 +16,9 @@ from leobt.backends.mujoco.camera import DepthCamera
 from leobt.backends.mujoco.mjcf import rod_body
 from leobt.backends.registry import backend_capabilities, create_backend
 from leobt.backends.sim.elastica import elastica_droop_m
-from leobt.catalog import MATERIALS, parse_object
-from leobt.scenario import CameraSpec
+from leobt.catalog import MATERIALS, parse_box, parse_object
+from leobt.perception.pipeline import perceive
+from leobt.scenario import CameraSpec, Scenario
 
 from mujoco_scenes import ROD_FIRST_END_X_M, ROD_Y_M, short_scenario
 
@@ -172,3 +173,20 @@ def test_the_small_droop_limit_is_the_linear_beam():
     linear = weight * leo.length_m**4 / (8 * leo.bending_stiffness_nm2)
     assert cantilever(leo).droop_m == pytest.approx(linear, rel=0.02)
     assert math.isfinite(linear)
+
+
+def test_the_pillow_seen_from_above_ends_at_its_ends():
+    """The 98 mm pillow in 30 mm segments: no capsule's cap shows past the object's ends, so the
+    first look measures its length (it read 636 of 600 mm when the end segments' neighbours'
+    caps stuck out 19 mm at each end) and its skeleton ends where the object does."""
+    scenario = Scenario(parse_object("NL-600"), parse_box("314x232x80"))
+    sim = MuJoCoBackend(scenario)
+    try:
+        seen = perceive(sim.capture(), scenario.box)
+        truth = sim.true_centreline()
+    finally:
+        sim.close()
+    assert seen.ok
+    assert seen.length_m == pytest.approx(0.6, rel=0.01)
+    ends = seen.skeleton[[0, -1], :2]
+    assert np.linalg.norm(ends - truth[[0, -1], :2], axis=1).max() < 0.006

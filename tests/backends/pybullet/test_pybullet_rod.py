@@ -6,6 +6,7 @@ from dataclasses import replace
 
 import numpy as np
 import pybullet as p
+import pytest
 
 from leobt.backends.pybullet.chain import RodChain
 from leobt.backends.sim.rod import RodDiscretization
@@ -127,3 +128,32 @@ def test_a_round_rod_resists_rolling_by_its_contact_patch():
     # Each 30 mm segment weighs 0.55 g: its patch holds 1.5 mm · 0.8 · 5.4 mN ≈ 6.5 µN·m.
     assert _roll_under_a_spin_torque(0.0015) < 0.00002
     assert _roll_under_a_spin_torque(0.0) > 0.0004
+
+
+def _rod_extent_along_x(spec: str) -> tuple[float, float]:
+    """Where the collision surface of a straight chain laid on x from 0 to L begins and ends:
+    Bullet's closest distances to a small probe ball 0.1 m beyond either end, on the axis."""
+    rod = RodDiscretization(parse_object(spec), segments=20)
+    client = p.connect(p.DIRECT)
+    try:
+        line = np.column_stack([np.linspace(0.0, rod.leo.length_m, 50), np.zeros(50), np.full(50, 0.2)])
+        chain = RodChain(client, rod, rod.nodes_from_centreline(line), linear_damping=10.0, angular_damping=0.001,
+                         friction=0.8)
+        probe_radius, beyond = 0.001, 0.1
+        ball = p.createCollisionShape(p.GEOM_SPHERE, radius=probe_radius, physicsClientId=client)
+        gaps = []
+        for x in (-beyond, rod.leo.length_m + beyond):
+            probe = p.createMultiBody(0.0, ball, -1, [x, 0.0, 0.2], physicsClientId=client)
+            gaps.append(min(c[8] for c in p.getClosestPoints(chain.body, probe, 2 * beyond, physicsClientId=client)))
+        return -beyond + probe_radius + gaps[0], rod.leo.length_m + beyond - probe_radius - gaps[1]
+    finally:
+        p.disconnect(physicsClientId=client)
+
+
+def test_the_pillows_capsules_end_at_its_ends():
+    """The 98 mm pillow in 30 mm segments: the caps of the end segments' neighbours reached 19 mm
+    past the ends, so it collided as a 636 mm object; now its surface spans exactly [0, L], as a
+    thinner rod's always did."""
+    for spec in ("NL-600", "PEF-600"):
+        first, last = _rod_extent_along_x(spec)
+        assert first == pytest.approx(0.0, abs=5e-4) and last == pytest.approx(0.6, abs=5e-4), spec

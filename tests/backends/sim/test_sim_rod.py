@@ -70,3 +70,25 @@ def test_centreline_rebuilt_from_segment_centres_and_axes():
     axes = np.diff(nodes, axis=0) / 0.1
     line = centreline_from_segments(segment_centres(nodes), axes, 0.1)
     assert np.allclose(line, nodes)
+
+
+@pytest.mark.parametrize("spec", ["NL-600", "PEF-600", "SCF-558"])
+def test_the_round_surface_ends_at_the_objects_ends_and_covers_it(spec):
+    """Every segment's capsule (its axis from a to b, caps of radius r) stays within [0, L], and
+    together they reach both ends: the 98 mm pillow in 30 mm segments, where the end segments'
+    neighbours' caps reached 19 mm past the ends, and the thinner rods, whose inner capsules
+    span their whole segments."""
+    rod = RodDiscretization(parse_object(spec), segments=20)
+    ell, r, n = rod.segment_length_m, rod.radius_m, rod.segments
+    extents = []
+    for k in range(n):
+        a, b = rod.capsule_axis(k)
+        assert 0.0 <= b - a <= ell
+        extents.append((k * ell + a - r, k * ell + b + r))
+    low, high = np.array(extents).T
+    assert low.min() == pytest.approx(0.0, abs=1e-12) and high.max() == pytest.approx(rod.leo.length_m)
+    assert np.all(low >= -1e-12) and np.all(high <= rod.leo.length_m + 1e-12)
+    if r < ell:  # away from the ends, the cylinders join across every joint
+        assert all(rod.capsule_axis(k) == (0.0, ell) for k in range(1, n - 1))
+    with pytest.raises(ValueError):
+        rod.capsule_axis(n)
