@@ -11,7 +11,7 @@ otherwise be grasped where it was seen, not where it is.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 from py_trees.common import Access, Status
@@ -21,6 +21,10 @@ from leobt.behaviors.base import Leaf
 from leobt.errors import LeobtError
 from leobt.geometry.correspondence import cumulative_length, point_at_length_to_end
 from leobt.geometry.template import spiral_template
+
+if TYPE_CHECKING:
+    from leobt.perception.config import PerceptionConfig
+    from leobt.perception.pipeline import Perception
 
 
 class BuildTemplate(Leaf):
@@ -104,47 +108,79 @@ class ObjectAtRest(Leaf):
     """SUCCESS when two frames ``interval_s`` apart (backend clock) see P^O within
     ``tolerance_m`` (``skeleton_shift``: the median distance between the two centre lines,
     both ways); FAILURE naming the shift when the object moved, RUNNING while it waits for the
-    second frame."""
+    second frame.
+
+    When both frames see only a short part outside (a stub, or a skeleton shorter than a stub's
+    reach), its skeleton is the noisiest thing perception gives: the axis of a sliver wider than
+    it is long swings from frame to frame (a still PUF-700 end on the rim of 300x220x80 read
+    4-17 mm every 0.5 s on MuJoCo, its true centre line still within 1 mm). Such a part is also
+    at rest when the centroid of its points moved by at most half the tolerance: 0.1-0.9 mm
+    there, 1.1 mm for a PEF-972 stub still creeping up over the −x rim. On synthetic frames of a
+    still sliver 10 mm out along a rim the skeleton read 3-7.7 mm between noise seeds and the
+    centroid 0.2-4 mm (22 of 32 pairs at most 1.5 mm); moved 3-5 mm outwards, 2.2-6.7 mm.
+    """
 
     def __init__(self, *, name: str, interval_s: float, tolerance_m: float, remap: Mapping[str, str] | None = None) -> None:
         super().__init__(name=name, remap=remap)
         self.interval_s = interval_s
         self.tolerance_m = tolerance_m
-        self.first: np.ndarray | None = None
+        self.first: Perception | None = None
         self.first_time_s = 0.0
 
     def initialise(self) -> None:
         self.first = None
 
-    def skeleton(self) -> np.ndarray:
-        """P^O in a frame captured now (a LeobtError when perception sees no object)."""
-        from leobt.perception.config import PerceptionConfig
+    def look(self) -> Perception:
+        """Perception of a frame captured now (a LeobtError when it sees no object)."""
         from leobt.perception.pipeline import perceive
 
         assert self.context is not None
-        perception = perceive(self.context.backend.capture(), self.context.backend.box,
-                              self.context.perception_config or PerceptionConfig())
+        perception = perceive(self.context.backend.capture(), self.context.backend.box, self._config())
         if not perception.ok:
             raise LeobtError(f"perception: {perception.reason}")
-        return np.asarray(perception.skeleton, dtype=float)
+        return perception
+
+    def _config(self) -> PerceptionConfig:
+        from leobt.perception.config import PerceptionConfig
+
+        assert self.context is not None
+        return self.context.perception_config or PerceptionConfig()
 
     def update(self) -> Status:
         assert self.context is not None
         clock = self.context.backend.time
         try:
             if self.first is None:
-                self.first, self.first_time_s = self.skeleton(), clock()
+                self.first, self.first_time_s = self.look(), clock()
                 return Status.RUNNING
             if clock() < self.first_time_s + self.interval_s - 1e-9:
                 return Status.RUNNING
-            second = self.skeleton()
+            second = self.look()
         except LeobtError as error:
             return self.fail(str(error))
-        shift = skeleton_shift(self.first, second)
         elapsed = clock() - self.first_time_s
-        if shift > self.tolerance_m:
-            return self.fail(f"object moving: P^O moved {shift * 1e3:.1f} mm in {elapsed:.2f} s")
-        return self.succeed(f"object at rest: P^O moved {shift * 1e3:.1f} mm in {elapsed:.2f} s")
+        shift = skeleton_shift(np.asarray(self.first.skeleton, dtype=float), np.asarray(second.skeleton, dtype=float))
+        if shift <= self.tolerance_m:
+            return self.succeed(f"object at rest: P^O moved {shift * 1e3:.1f} mm in {elapsed:.2f} s")
+        moved = short_part_shift(self.first, second, self._config().stub_max_m)
+        if moved is not None and moved <= self.tolerance_m / 2:
+            return self.succeed(f"object at rest: the short part outside moved {moved * 1e3:.1f} mm in {elapsed:.2f} s "
+                                f"(its skeleton {shift * 1e3:.1f} mm)")
+        return self.fail(f"object moving: P^O moved {shift * 1e3:.1f} mm in {elapsed:.2f} s")
+
+
+def short_part_shift(first: Perception, second: Perception, stub_max_m: float) -> float | None:
+    """How far the centroid of the points outside the box moved between two looks that both see
+    only a short part outside (a stub, or less than ``stub_max_m`` of skeleton); None otherwise."""
+
+    def short(perception: Perception) -> bool:
+        return len(perception.outside_points) > 0 and (
+            perception.method == "stub" or perception.outside_length_m < stub_max_m
+        )
+
+    if not (short(first) and short(second)):
+        return None
+    return float(np.linalg.norm(first.outside_points.mean(axis=0) - second.outside_points.mean(axis=0)))
 
 
 def skeleton_shift(first: np.ndarray, second: np.ndarray, step_m: float = 0.001) -> float:

@@ -283,7 +283,7 @@ register(NodeType(
     "object_at_rest", "condition", "SUCCESS when two frames a short time apart see P^O in the same place; FAILURE naming how far it moved.",
     (
         Param("interval_s", "number", "time between the two frames (backend clock)", 0.5, minimum=0.0, maximum=10.0, unit="s"),
-        Param("tolerance_m", "number", "largest shift of P^O between the frames still counted as at rest (the median distance between the two centre lines: a skeleton's ends are perception's noisiest points)", 0.003, minimum=0.0, exclusive_minimum=True, maximum=0.1, unit="m"),
+        Param("tolerance_m", "number", "largest shift of P^O between the frames still counted as at rest (the median distance between the two centre lines: a skeleton's ends are perception's noisiest points); a short part outside, a stub or less than a stub's reach of skeleton, whose axis swings with the noise, is also at rest when the centroid of its points moved at most half of it", 0.003, minimum=0.0, exclusive_minimum=True, maximum=0.1, unit="m"),
     ),
     _leaf(ObjectAtRest), keys=tuple(ObjectAtRest.KEYS), needs=frozenset({Capability.CAMERA}),
 ))

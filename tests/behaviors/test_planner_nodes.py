@@ -10,6 +10,7 @@ from scripted_backend import ScriptedBackend
 from ticking import run_ticks, tree_from_yaml
 
 from leobt.arms import Arm
+from leobt.catalog import parse_object
 from leobt.geometry.shape_difference import ShapeDifference
 from leobt.geometry.template import spiral_template
 from leobt.perception.hybrid_model import HybridModel
@@ -144,6 +145,35 @@ def test_object_at_rest_compares_two_frames_an_interval_apart(scenario, tmp_path
     if status == "FAILURE":  # the mean shift is the rod's move across its axis
         moved_mm = float(tree.root.feedback_message.split("moved ")[1].split(" mm")[0])
         assert moved_mm == pytest.approx(shift_m * 1e3, abs=3.0)
+
+
+def sliver_frames(scenario, seeds: tuple[int, int], outward_m: float) -> list:
+    """Two top views of a PUF-700 end that climbs along the +x wall onto its rim (a sliver
+    ~10 mm out and 20-45 mm along the rim), each with its own noise; the second moved outward."""
+    from leobt.perception.synthetic import Rod, render, top_view_camera
+
+    (K, T), box = top_view_camera(), scenario.box  # 1.1 m above the table, 640 x 480
+    leo = parse_object("PUF-700")
+    lx, ly = box.length_m / 2, box.width_m / 2
+    floor = np.column_stack([np.full(50, lx - 0.03), np.linspace(-0.12, -0.02, 50), np.full(50, leo.width_m / 2)])
+    t = np.linspace(0, 1, 40)[1:]
+    climb = np.column_stack([lx - 0.03 + 0.026 * t, -0.02 + (ly + 0.015) * t,
+                             leo.width_m / 2 + box.height_m * np.minimum(1.2 * t, 1)])
+    line = np.vstack([floor, climb])
+    return [render(K, T, (480, 640), [Rod(line + [dx, 0.0, 0.0], leo.section)], box=box, seed=seed)
+            for seed, dx in zip(seeds, (0.0, outward_m))]
+
+
+@pytest.mark.parametrize(("outward_m", "status"), [(0.0, "SUCCESS"), (0.005, "FAILURE")])
+def test_a_short_part_outside_is_at_rest_when_its_points_stay_though_its_skeleton_swings(scenario, tmp_path, outward_m, status):
+    """The still sliver's skeleton moves 3.4 mm between the two frames' noise (more than the 3 mm
+    tolerance), its points' centroid 0.2 mm: at rest. Moved 5 mm outward, its centroid moves 4 mm."""
+    backend = ScriptedBackend(scenario, frames=sliver_frames(scenario, (2, 8) if outward_m == 0.0 else (6, 7), outward_m))
+    tree = tree_from_yaml("root:\n  object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}\n", tmp_path, backend)
+    history = run_ticks(tree, backend, 6)
+    assert history[5]["object_at_rest"] == status
+    message = tree.root.feedback_message
+    assert ("the short part outside moved" in message) == (status == "SUCCESS"), message
 
 
 def test_the_skeleton_shift_is_the_move_of_the_whole_line_not_of_its_ends():
