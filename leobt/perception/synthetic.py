@@ -133,6 +133,18 @@ def s_centreline(length_m: float, amplitude_m: float, centre_xy: tuple[float, fl
     return resample(np.column_stack([xy, np.full(len(u), z_m)]))
 
 
+def climb_along_wall(box: Box, width_m: float) -> np.ndarray:
+    """An end that runs along the floor by the +x wall, then climbs along that wall onto its rim
+    in the +x, +y corner (PUF-700 in 300x220x80 on MuJoCo): seen from above, a sliver of it
+    beyond the wall ~10 mm out and 20-50 mm along the rim."""
+    lx, ly = box.length_m / 2, box.width_m / 2
+    floor = np.column_stack([np.full(50, lx - 0.03), np.linspace(-0.12, -0.02, 50), np.full(50, width_m / 2)])
+    t = np.linspace(0, 1, 40)[1:]
+    climb = np.column_stack([lx - 0.03 + 0.026 * t, -0.02 + (ly + 0.015) * t,
+                             width_m / 2 + box.height_m * np.minimum(1.2 * t, 1)])
+    return np.vstack([floor, climb])
+
+
 def drape_over_rim(path: np.ndarray, box: Box, width_m: float, ramp_m: float = 0.07, wall_m: float = WALL_THICKNESS_M) -> np.ndarray:
     """Give a planar centre line (N, 2|3) the heights of a rod lying on the floor and table and
     passing over the box wall where it leaves the box: it rises to h_B + d/2 over the wall."""

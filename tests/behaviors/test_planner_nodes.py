@@ -147,28 +147,23 @@ def test_object_at_rest_compares_two_frames_an_interval_apart(scenario, tmp_path
         assert moved_mm == pytest.approx(shift_m * 1e3, abs=3.0)
 
 
-def sliver_frames(scenario, seeds: tuple[int, int], outward_m: float) -> list:
-    """Two top views of a PUF-700 end that climbs along the +x wall onto its rim (a sliver
-    ~10 mm out and 20-45 mm along the rim), each with its own noise; the second moved outward."""
-    from leobt.perception.synthetic import Rod, render, top_view_camera
+def sliver_frames(scenario, outward_m: float) -> list:
+    """Two top views (noise seeds 2 and 8) of a PUF-700 end climbing along the +x wall onto its
+    rim, a sliver beyond the wall; in the second it has moved ``outward_m`` outward (+x)."""
+    from leobt.perception.synthetic import Rod, climb_along_wall, render, top_view_camera
 
-    (K, T), box = top_view_camera(), scenario.box  # 1.1 m above the table, 640 x 480
-    leo = parse_object("PUF-700")
-    lx, ly = box.length_m / 2, box.width_m / 2
-    floor = np.column_stack([np.full(50, lx - 0.03), np.linspace(-0.12, -0.02, 50), np.full(50, leo.width_m / 2)])
-    t = np.linspace(0, 1, 40)[1:]
-    climb = np.column_stack([lx - 0.03 + 0.026 * t, -0.02 + (ly + 0.015) * t,
-                             leo.width_m / 2 + box.height_m * np.minimum(1.2 * t, 1)])
-    line = np.vstack([floor, climb])
+    (K, T), box, leo = top_view_camera(), scenario.box, parse_object("PUF-700")  # 1.1 m up, 640 x 480
+    line = climb_along_wall(box, leo.width_m)
     return [render(K, T, (480, 640), [Rod(line + [dx, 0.0, 0.0], leo.section)], box=box, seed=seed)
-            for seed, dx in zip(seeds, (0.0, outward_m))]
+            for seed, dx in ((2, 0.0), (8, outward_m))]
 
 
 @pytest.mark.parametrize(("outward_m", "status"), [(0.0, "SUCCESS"), (0.005, "FAILURE")])
 def test_a_short_part_outside_is_at_rest_when_its_points_stay_though_its_skeleton_swings(scenario, tmp_path, outward_m, status):
-    """The still sliver's skeleton moves 3.4 mm between the two frames' noise (more than the 3 mm
-    tolerance), its points' centroid 0.2 mm: at rest. Moved 5 mm outward, its centroid moves 4 mm."""
-    backend = ScriptedBackend(scenario, frames=sliver_frames(scenario, (2, 8) if outward_m == 0.0 else (6, 7), outward_m))
+    """Still, the sliver's skeleton moves more than the 3 mm tolerance between the two frames'
+    noise, while its points' centroid stays within half of it: at rest. Moved 5 mm outward, both
+    move by more: moving."""
+    backend = ScriptedBackend(scenario, frames=sliver_frames(scenario, outward_m))
     tree = tree_from_yaml("root:\n  object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}\n", tmp_path, backend)
     history = run_ticks(tree, backend, 6)
     assert history[5]["object_at_rest"] == status

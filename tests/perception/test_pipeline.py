@@ -6,7 +6,7 @@ from leobt.catalog import parse_object
 from leobt.geometry.correspondence import cumulative_length
 from leobt.perception import DepthFrame, PerceptionConfig, perceive
 from leobt.perception.graph import arc_length_on
-from leobt.perception.synthetic import arc_centreline, resample, straight_centreline
+from leobt.perception.synthetic import arc_centreline, climb_along_wall, resample, straight_centreline
 
 from .conftest import frame_of
 
@@ -146,12 +146,7 @@ def test_an_end_lying_along_a_rim_is_a_short_skeleton_to_its_free_end(box):
     """PUF-700's end climbs along the +x wall onto its rim: what the camera sees beyond the wall
     is a sliver 40-50 mm along the rim and 9 mm out, too few sections for the graph's usual
     minimum. It is still a skeleton, along the rim, ordered to the object's free end."""
-    leo = parse_object("PUF-700")
-    lx, ly = box.length_m / 2, box.width_m / 2
-    floor = np.column_stack([np.full(50, lx - 0.03), np.linspace(-0.12, -0.02, 50), np.full(50, leo.width_m / 2)])
-    t = np.linspace(0, 1, 40)[1:]
-    climb = np.column_stack([lx - 0.03 + 0.026 * t, -0.02 + (ly + 0.015) * t, leo.width_m / 2 + box.height_m * np.minimum(1.2 * t, 1)])
-    line = np.vstack([floor, climb])
+    line = climb_along_wall(box, parse_object("PUF-700").width_m)
     for seed in (1, 2):  # frames whose sliver gives the graph 3-5 sections
         result = perceive(frame_of(line, "PUF-700", seed=seed), box)
         assert result.ok, result.reason
