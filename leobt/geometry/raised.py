@@ -4,7 +4,10 @@ The template lays the whole object in one layer, its top d_O above the floor. An
 carried round a box end can end with its bend propped up a wall (held there by friction: PUF-558
 in 270x207x80 on MuJoCo, 40 mm up the −x wall, e twice e*), or a loop lifted off the floor. The
 packed points P are binned in top-view cells; a cell's excess is its mean height above the
-layer's top at the nearest template point; the most raised cell is where to press.
+layer's top at the nearest template point; the most raised cell is where to press. A cell
+can hold one flank of a round rod only, and a press there rolls the rod sideways, off its
+layer onto the turn beside it; a cell centred more than d_O/4 off the crest is pressed on the
+crest instead (within d_O/4 the closed jaws, across the rod, meet it on the crest anyway).
 """
 
 from __future__ import annotations
@@ -45,7 +48,23 @@ def most_raised(inside_points: np.ndarray, template_points: np.ndarray, width_m:
     if not (counts >= 5).any():
         return None
     best = int(np.argmax(np.where(counts >= 5, mean_excess, -np.inf)))  # a few stray points are no place
-    members = cell == best
-    xy = points[members, :2].mean(axis=0)
+    xy = points[cell == best, :2].mean(axis=0)
+    crest = crest_xy(points, xy, width_m)
+    if np.linalg.norm(crest - xy) > width_m / 4:
+        xy = crest
     index = int(tree.query(xy)[1])
     return RaisedPlace(xy=xy, template_index=index, excess_m=float(mean_excess[best]))
+
+
+def crest_xy(points: np.ndarray, near_xy: np.ndarray, width_m: float, passes: int = 2) -> np.ndarray:
+    """The xy of the object's crest near ``near_xy``: the centroid of the points within d_O/2
+    that stand within d_O/8 of their top (the 95th percentile of their heights, so that a
+    stray point does not set it; on a round top, a strip along the ridge ±0.66 of the radius
+    wide), re-centred ``passes`` times."""
+    xy = np.asarray(near_xy, dtype=float)
+    for _ in range(passes):
+        near = points[np.linalg.norm(points[:, :2] - xy, axis=1) <= width_m / 2]
+        if len(near) == 0:
+            break
+        xy = near[near[:, 2] >= np.percentile(near[:, 2], 95) - width_m / 8, :2].mean(axis=0)
+    return xy
