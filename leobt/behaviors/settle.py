@@ -18,16 +18,12 @@ import numpy as np
 from py_trees.common import Access, Status
 
 from leobt.behaviors.base import Leaf
-from leobt.behaviors.motion import GRIPPER_CLEARANCE_M
+from leobt.behaviors.room import palms_apart_m, pressing_xy, reach_m
 from leobt.geometry.frames import frame_yaw, template_frames
 from leobt.geometry.pose import Pose4
 from leobt.geometry.raised import RAISED_CELL_M, RaisedPlace, most_raised
 from leobt.geometry.reference_points import ReferenceParameters, gripper_yaw_across, inset_from_walls
 from leobt.geometry.template import Template
-
-
-LIFTED_MARGIN_M = 0.05
-"""An assistant this close below z(t0) or higher is lifted clear of the object, not pressing it."""
 
 
 class _RaisedLeaf(Leaf):
@@ -47,29 +43,17 @@ class _RaisedLeaf(Leaf):
 
     def unpressed_points(self) -> np.ndarray:
         """P (n, 3) less what lies within the assistant's reach while it presses in the box."""
+        assert self.context is not None, "setup() gives the node its context"
         points = np.asarray(self.read("/perception").inside_points, dtype=float).reshape(-1, 3)
         pressing = self.assistant_pressing_xy()
         if pressing is None:
             return points
-        return points[np.linalg.norm(points[:, :2] - pressing, axis=1) > self.reach_m()]
+        return points[np.linalg.norm(points[:, :2] - pressing, axis=1) > reach_m(self.context.backend)]
 
     def assistant_pressing_xy(self) -> np.ndarray | None:
-        """The assistant's xy while it presses in the box; None when it is up at z(t0), where
-        Leave and Reset take it. Pressing on a rod that stands up, its tool point can stay above
-        the rim (PEF-900 in 270x207x80: 89 mm, the rim at 80)."""
+        """The assistant's xy while it presses in the box; None when it is lifted (room.pressing_xy)."""
         assert self.context is not None, "setup() gives the node its context"
-        arm = self.read("/assistant")
-        assistant, home = self.context.backend.pose(arm), self.context.backend.home_pose(arm)
-        return assistant.position[:2] if assistant.z < home.z - LIFTED_MARGIN_M else None
-
-    def palms_apart_m(self) -> float:
-        """Two gripper body radii: closer than this to the assistant's tool point, the palms meet."""
-        assert self.context is not None, "setup() gives the node its context"
-        return 2 * self.context.backend.gripper_size_m[0]
-
-    def reach_m(self) -> float:
-        """How close to the assistant's tool point the other gripper may not come on a path: the palms and a clearance."""
-        return self.palms_apart_m() + GRIPPER_CLEARANCE_M
+        return pressing_xy(self.context.backend, self.read("/assistant"))
 
 
 class ObjectLiesFlat(_RaisedLeaf):
@@ -100,6 +84,7 @@ class PlanPress(_RaisedLeaf):
     KEYS: ClassVar[Mapping[str, Access]] = {**_RaisedLeaf.KEYS, "/refs": Access.WRITE}
 
     def update(self) -> Status:
+        assert self.context is not None, "setup() gives the node its context"
         refs = self.read_optional("/refs")
         if refs is None:
             return self.fail("nothing to press: no reference points planned yet")
@@ -108,7 +93,7 @@ class PlanPress(_RaisedLeaf):
         pressing = self.assistant_pressing_xy()
         while (place := self.raised(points)) is not None:
             pose = self._press_pose(place, template)
-            if pressing is None or np.linalg.norm(pose.position[:2] - pressing) > self.palms_apart_m():
+            if pressing is None or np.linalg.norm(pose.position[:2] - pressing) > palms_apart_m(self.context.backend):
                 self.write("/refs", dataclasses.replace(refs, pressing=pose))
                 return self.succeed(f"press at {pose}: the object stands {place.excess_m * 1e3:.1f} mm above its layer there")
             # inset from a wall, the press would come down onto the assistant's palm: the next place

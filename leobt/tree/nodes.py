@@ -21,6 +21,7 @@ from leobt.behaviors.observe import BuildTemplate, ObjectAtRest, Observe
 from leobt.behaviors.recover import Recover
 from leobt.behaviors.references import FixAtHeld, PlanReferences
 from leobt.behaviors.roles import ActiveIsNearest, ChooseActiveArm, SwapRoles
+from leobt.behaviors.room import AssistantClearOf
 from leobt.behaviors.settle import ObjectLiesFlat, PlanPress
 from leobt.behaviors.timeout import Timeout
 from leobt.errors import did_you_mean
@@ -294,6 +295,10 @@ register(NodeType(
 register(NodeType(
     "active_is_nearest", "condition", "SUCCESS when the active arm is the one nearer to P^O (no change of roles needed).",
     (), _leaf(ActiveIsNearest), keys=tuple(ActiveIsNearest.KEYS),
+))
+register(NodeType(
+    "assistant_clear_of", "condition", "SUCCESS when the assistant is lifted, or presses at least two gripper radii from the reference target, so the active arm can come straight down there; FAILURE naming how close it presses.",
+    (TARGET,), _leaf(AssistantClearOf), keys=tuple(AssistantClearOf.KEYS),
 ))
 register(NodeType(
     "swap_roles", "action", "Swap the roles: the assistant r̄ becomes the active arm r, and r the assistant.",

@@ -13,6 +13,7 @@ from scripted_backend import Outcome, ScriptedBackend
 from ticking import run_until_done, tree_from_yaml
 
 from leobt.arms import Arm
+from leobt.geometry.pose import Pose4
 from leobt.geometry.reference_points import reference_points
 from leobt.geometry.template import spiral_template
 from leobt.perception.hybrid_model import HybridModel
@@ -105,6 +106,20 @@ def test_a_carry_that_fails_fails_the_place_without_trying_the_other_height(scen
     history = run_until_done(tree_from_yaml(cycle_tree("place.yaml"), tmp_path, backend), backend)
     assert history[-1]["cycle"] == "FAILURE"
     assert backend.calls == [gripper(L, "close"), motion(L)]
+
+
+@pytest.mark.parametrize("offset_m, makes_room", [(0.0, True), (0.05, True), (0.12, False)])
+def test_an_assistant_pressing_at_p_l_goes_home_before_the_carry(scenario, tmp_path, planned, offset_m, makes_room):
+    """place.yaml: an assistant still pressing where p^L is (it fixed the last p^L before a
+    change of roles) leaves and resets first, so the Approach does not come down onto it;
+    pressing far from p^L it stays. With the room made, it ends at home."""
+    backend = ScriptedBackend(scenario)
+    p_l = planned.placing
+    backend.poses[R] = Pose4(p_l.x + offset_m, p_l.y, p_l.z - 0.006, 0.0)
+    history = run_until_done(tree_from_yaml(cycle_tree("place.yaml"), tmp_path, backend), backend)
+    assert history[-1]["cycle"] == "SUCCESS"
+    assert backend.calls == ([motion(R), motion(R)] if makes_room else []) + PLACE
+    assert (backend.pose(R).as_array() == pytest.approx(backend.home_pose(R).as_array())) is makes_room
 
 
 def test_grasp_ends_holding_the_object_at_the_initial_height(scenario, tmp_path, planned):
