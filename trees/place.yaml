@@ -8,10 +8,13 @@ doc: >
   the object's end carries nothing beyond the jaws and keeps 0.08: lowered from 0.13, a short
   SCF-250 in 314x232x80 on PyBullet came to rest 5 mm off the −y wall and, pressed at its
   first end, swung off the template (e 23-27 mm on 3 of 6 seeds; 0.08 packs all 6).
-  An assistant still pressing where p^L is first goes home: after a change of roles it fixes
-  the last p^L, and when the end, placed there and sprung back out, is placed there again,
-  the carry ended on top of its gripper and the Approach came down onto it (PEF-972 in
-  314x232x80 on PyBullet, seed 0). The release's Fix then brings it to p^F as in any cycle.
+  An assistant still pressing where p^L is first moves its press to p^F, while the active arm
+  holds the object: after a change of roles it fixes the last p^L, and when the end, placed
+  there and sprung back out, is placed there again, the carry ended on top of its gripper and
+  the Approach came down onto it (PEF-972 in 314x232x80 on PyBullet, seed 0). That happens in
+  the cycle that places the end, whose p^F lies behind p^L on the part already laid. Sent
+  home instead, the assistant stood in the carry's way when the active arm grasped on its
+  side (NL-600 on MuJoCo, seeds 5 and 6).
 root:
   sequence:
     name: place
@@ -19,13 +22,15 @@ root:
       - selector:
           name: room-at-place
           memory: true
-          children:  # the assistant clear of p^L; else out of the way, the active arm holding the object
+          children:  # the assistant clear of p^L; else it presses at p^F first, the active arm holding the object
             - assistant_clear_of: {target: place}
             - sequence:
                 name: make-room
                 children:
-                  - movement: {arm: assistant, gripper: keep, primitive: leave}
-                  - movement: {arm: assistant, gripper: keep, primitive: reset}
+                  - movement: {arm: assistant, gripper: close, primitive: leave}
+                  - movement: {arm: assistant, gripper: close, primitive: hover, target: fix, route: over}
+                  - movement: {arm: assistant, gripper: close, primitive: approach, target: fix}
+                  - movement: {arm: assistant, gripper: close, primitive: fix, target: fix, delta_f_m: -0.006}
       - selector:
           name: carry
           memory: true

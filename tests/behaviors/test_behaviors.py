@@ -109,17 +109,19 @@ def test_a_carry_that_fails_fails_the_place_without_trying_the_other_height(scen
 
 
 @pytest.mark.parametrize("offset_m, makes_room", [(0.0, True), (0.05, True), (0.12, False)])
-def test_an_assistant_pressing_at_p_l_goes_home_before_the_carry(scenario, tmp_path, planned, offset_m, makes_room):
+def test_an_assistant_pressing_at_p_l_moves_to_p_f_before_the_carry(scenario, tmp_path, planned, offset_m, makes_room):
     """place.yaml: an assistant still pressing where p^L is (it fixed the last p^L before a
-    change of roles) leaves and resets first, so the Approach does not come down onto it;
-    pressing far from p^L it stays. With the room made, it ends at home."""
+    change of roles) first moves its press to p^F (Leave, Hover over, Approach, Fix), so the
+    Approach does not come down onto it; pressing far from p^L it stays where it is."""
     backend = ScriptedBackend(scenario)
     p_l = planned.placing
-    backend.poses[R] = Pose4(p_l.x + offset_m, p_l.y, p_l.z - 0.006, 0.0)
+    pressing = Pose4(p_l.x + offset_m, p_l.y, p_l.z - 0.006, 0.0)
+    backend.poses[R] = pressing
     history = run_until_done(tree_from_yaml(cycle_tree("place.yaml"), tmp_path, backend), backend)
     assert history[-1]["cycle"] == "SUCCESS"
-    assert backend.calls == ([motion(R), motion(R)] if makes_room else []) + PLACE
-    assert (backend.pose(R).as_array() == pytest.approx(backend.home_pose(R).as_array())) is makes_room
+    assert backend.calls == [gripper(R, "close"), motion(R)] * (4 if makes_room else 0) + PLACE
+    at_p_f = planned.fixing.position - [0.0, 0.0, 0.006]
+    assert backend.pose(R).as_array()[:3] == pytest.approx(at_p_f if makes_room else pressing.position)
 
 
 def test_grasp_ends_holding_the_object_at_the_initial_height(scenario, tmp_path, planned):

@@ -89,13 +89,13 @@ def test_the_diagram_draws_every_node_and_one_cluster_per_included_file():
     drawn = sum(len(drawn_nodes(sub)) for sub in graph.get_subgraphs()) + len(drawn_nodes(graph))
     inside = sum(1 for node in nodes if node.subtree for _ in node.walk())
     # grasp: its movements and root; place: the room at p^L (selector; assistant_clear_of; a
-    # sequence of two movements), the carry (selector; a sequence of places_object_end and a
+    # sequence of four movements), the carry (selector; a sequence of places_object_end and a
     # Hover; one of inverter, places_object_end and a Hover), the Approach, root; release:
     # fix_at_held, 4 movements, the last cycle's hold (selector, inverter, places_object_end,
     # hold_for_set), root; change: 3 movements, swap_roles, the look again (retry, sequence,
     # object_at_rest, observe) and its root; press (after the loop, and when free): plan_press,
     # 6 movements, hold_for_set, root
-    assert drawn == len(nodes) and inside == 3 + 1 + (1 + 1 + 3) + (1 + 3 + 4) + 1 + 1 + 5 + 4 + 1 + 8 + 1 + 2 * (8 + 1)
+    assert drawn == len(nodes) and inside == 3 + 1 + (1 + 1 + 5) + (1 + 3 + 4) + 1 + 1 + 5 + 4 + 1 + 8 + 1 + 2 * (8 + 1)
     collapsed = to_dot(spec, collapse=True)
     assert len(drawn_nodes(collapsed)) == len(nodes) - (inside - 6) and not collapsed.get_subgraphs()
     assert "m(r̄, Open, Reset)" in graph.to_string()
