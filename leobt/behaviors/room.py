@@ -5,6 +5,7 @@ object there (change.yaml). When the next cycle places at the same point again (
 placed once and sprung back out, is placed a second time), the active arm's Approach to p^L
 came straight down onto the assistant's gripper (PEF-972 in 314x232x80 on PyBullet, seed 0:
 the carry ended on top of it, 164 mm up, and the assistant's next Hover lifted both).
+``AssistantClearOf`` tells; place.yaml then moves the assistant's press to p^F first.
 """
 
 from __future__ import annotations
