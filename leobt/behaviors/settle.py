@@ -79,7 +79,10 @@ class PlanPress(_RaisedLeaf):
     next most raised one (PEF-900 in 270x207x80 on MuJoCo: a place 87 mm from the assistant,
     inset from the −x wall, put the press 62 mm from it, and the palms, 47 mm in radius, met).
     The raised places themselves are taken beyond the reach that also keeps a path's clearance;
-    a press that comes straight down needs only the radii (SCF-830 in 314x232x80: 107 mm)."""
+    a press that comes straight down needs only the radii (SCF-830 in 314x232x80: 107 mm).
+    A place on a rod's crest (geometry.raised) is pressed there only if, inset from the walls,
+    that press still lies more than d_O/4 from the cell's (PUF-700 in 300x220x80: the inset
+    took them within 1.7 mm, and the press moved by that much pushed the object out)."""
 
     KEYS: ClassVar[Mapping[str, Access]] = {**_RaisedLeaf.KEYS, "/refs": Access.WRITE}
 
@@ -92,7 +95,11 @@ class PlanPress(_RaisedLeaf):
         points = self.unpressed_points()
         pressing = self.assistant_pressing_xy()
         while (place := self.raised(points)) is not None:
-            pose = self._press_pose(place, template)
+            pose = self._press_pose(place.xy, place.template_index, template)
+            if not np.array_equal(place.xy, place.cell_xy):  # on the crest, unless inset the two presses come within d_O/4
+                at_cell = self._press_pose(place.cell_xy, place.cell_index, template)
+                if np.linalg.norm(at_cell.position[:2] - pose.position[:2]) <= self.context.scenario.leo.width_m / 4:
+                    pose = at_cell
             if pressing is None or np.linalg.norm(pose.position[:2] - pressing) > palms_apart_m(self.context.backend):
                 self.write("/refs", dataclasses.replace(refs, pressing=pose))
                 return self.succeed(f"press at {pose}: the object stands {place.excess_m * 1e3:.1f} mm above its layer there")
@@ -101,10 +108,10 @@ class PlanPress(_RaisedLeaf):
         return self.fail("nothing to press: no packed points clear of the assistant")
 
     @staticmethod
-    def _press_pose(place: RaisedPlace, template: Template) -> Pose4:
-        """x* above a raised place at its layer's height, the closed jaws across the template, inset from the walls."""
-        heading = frame_yaw(template_frames(template.points)[min(place.template_index, template.count - 2)])
+    def _press_pose(xy: np.ndarray, index: int, template: Template) -> Pose4:
+        """x* above ``xy`` at the layer's height, the closed jaws across the template at p*_index, inset from the walls."""
+        heading = frame_yaw(template_frames(template.points)[min(index, template.count - 2)])
         yaw = gripper_yaw_across(heading)
-        point = np.array([*place.xy, template.points[place.template_index, 2]])
+        point = np.array([*xy, template.points[index, 2]])
         point = inset_from_walls(point, yaw, template, ReferenceParameters(), closed=True)
         return Pose4(point[0], point[1], point[2], yaw)

@@ -8,6 +8,8 @@ layer's top at the nearest template point; the most raised cell is where to pres
 can hold one flank of a round rod only, and a press there rolls the rod sideways, off its
 layer onto the turn beside it; a cell centred more than d_O/4 off the crest is pressed on the
 crest instead (within d_O/4 the closed jaws, across the rod, meet it on the crest anyway).
+The cell's centre is kept beside it: the planner compares the two presses once inset from the
+walls (behaviors/settle.py).
 """
 
 from __future__ import annotations
@@ -24,12 +26,15 @@ RAISED_CELL_M = 0.02
 
 @dataclass(frozen=True)
 class RaisedPlace:
-    """The most raised cell of the packed object: its centre (x, y), the nearest template
-    index, and how far (m) the object's top stands above the layer there."""
+    """The most raised cell of the packed object: where to press (x, y; the cell's centre, or
+    the crest when more than d_O/4 off it), the nearest template index, how far (m) the
+    object's top stands above the layer there, and the cell's centre with its template index."""
 
     xy: np.ndarray
     template_index: int
     excess_m: float
+    cell_xy: np.ndarray
+    cell_index: int
 
 
 def most_raised(inside_points: np.ndarray, template_points: np.ndarray, width_m: float, cell_m: float = RAISED_CELL_M) -> RaisedPlace | None:
@@ -48,12 +53,11 @@ def most_raised(inside_points: np.ndarray, template_points: np.ndarray, width_m:
     if not (counts >= 5).any():
         return None
     best = int(np.argmax(np.where(counts >= 5, mean_excess, -np.inf)))  # a few stray points are no place
-    xy = points[cell == best, :2].mean(axis=0)
-    crest = crest_xy(points, xy, width_m)
-    if np.linalg.norm(crest - xy) > width_m / 4:
-        xy = crest
-    index = int(tree.query(xy)[1])
-    return RaisedPlace(xy=xy, template_index=index, excess_m=float(mean_excess[best]))
+    centre = points[cell == best, :2].mean(axis=0)
+    crest = crest_xy(points, centre, width_m)
+    xy = crest if np.linalg.norm(crest - centre) > width_m / 4 else centre
+    return RaisedPlace(xy=xy, template_index=int(tree.query(xy)[1]), excess_m=float(mean_excess[best]),
+                       cell_xy=centre, cell_index=int(tree.query(centre)[1]))
 
 
 def crest_xy(points: np.ndarray, near_xy: np.ndarray, width_m: float, passes: int = 2) -> np.ndarray:

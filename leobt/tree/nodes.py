@@ -344,7 +344,7 @@ register(NodeType(
     (Param("tolerance_m", "number", "how far the packed object may stand above its layer (its top d_O above the floor)", 0.012, minimum=0.0, maximum=0.2, unit="m"),), _leaf(ObjectLiesFlat), keys=tuple(ObjectLiesFlat.KEYS),
 ))
 register(NodeType(
-    "plan_press", "action", "Plan a last press (target: press): above the most raised place of the packed object (on its crest when more than d_O/4 off it), at its layer's height, closed jaws across the template, clear of the assistant still pressing (a place whose press, inset from a wall, would come down closer than two gripper radii to it gives way to the next most raised); FAILURE without such a place.",
+    "plan_press", "action", "Plan a last press (target: press): above the most raised place of the packed object (on its crest when more than d_O/4 off it, before and after the wall inset), at its layer's height, closed jaws across the template, clear of the assistant still pressing (a place whose press, inset from a wall, would come down closer than two gripper radii to it gives way to the next most raised); FAILURE without such a place.",
     (), _leaf(PlanPress), keys=tuple(PlanPress.KEYS),
 ))
 register(NodeType(

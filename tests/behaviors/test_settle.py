@@ -12,10 +12,13 @@ from ticking import run_until_done, tree_from_yaml
 from leobt.arms import Arm
 from leobt.behaviors.motion import GRIPPER_CLEARANCE_M
 from leobt.geometry.pose import Pose4
-from leobt.geometry.reference_points import reference_points
+from leobt.catalog import parse_box, parse_object
+from leobt.geometry.raised import most_raised
+from leobt.geometry.reference_points import ReferenceParameters, inset_from_walls, reference_points
 from leobt.geometry.template import spiral_template
 from leobt.perception.hybrid_model import HybridModel
 from leobt.perception.pipeline import Perception
+from leobt.scenario import Scenario
 
 
 def packed_top(template, width_m: float, bump_at: int | None = None, bump_m: float = 0.0) -> np.ndarray:
@@ -123,3 +126,25 @@ def test_a_press_that_the_wall_inset_would_bring_onto_the_assistant_goes_to_anot
     press = Blackboard.get("/refs").pressing
     assert np.linalg.norm(press.position[:2] - assistant) > palms
     assert (press == at_corner) == (from_palms_m > 0)
+
+
+def test_a_crest_the_wall_inset_takes_back_is_pressed_from_the_cell(tmp_path):
+    """PUF-700 in 300x220x80 on MuJoCo: the crest of a bend at the −x apex lay more than d_O/4
+    from its cell's centre, towards the wall; inset from the wall, the two presses came within
+    1.7 mm, and the one moved pushed the object out of the box. Pressed from the cell, as
+    before the crest rule, it packs (seed 12, e 18.3 mm)."""
+    scenario = Scenario(leo=parse_object("PEF-600"), box=parse_box("270x207x80"))
+    template = spiral_template(scenario.box, scenario.leo)
+    bend = int(np.argmin(template.points[:, 0]))
+    points = packed_top(template, scenario.leo.width_m, bump_at=bend, bump_m=0.04)
+    near = np.linalg.norm(points[:, :2] - template.points[bend, :2], axis=1) < 0.03
+    points[near, 0] -= 0.015  # the bend's top leans towards the −x wall
+    observed(scenario, points)
+    place = most_raised(points, template.points, scenario.leo.width_m)
+    assert np.linalg.norm(place.xy - place.cell_xy) > scenario.leo.width_m / 4  # the crest, off the cell
+    backend = ScriptedBackend(scenario)
+    run_until_done(tree_from_yaml("root:\n  plan_press\n", tmp_path, backend), backend)
+    press = Blackboard.get("/refs").pressing
+    at_cell = inset_from_walls(np.array([*place.cell_xy, template.points[place.cell_index, 2]]),
+                               press.theta, template, ReferenceParameters(), closed=True)
+    assert press.position == pytest.approx(at_cell)
