@@ -21,7 +21,7 @@ from leobt.behaviors.base import Leaf
 from leobt.behaviors.room import palms_apart_m, pressing_xy, reach_m
 from leobt.geometry.frames import frame_yaw, template_frames
 from leobt.geometry.pose import Pose4
-from leobt.geometry.raised import RAISED_CELL_M, RaisedPlace, most_raised
+from leobt.geometry.raised import CREST_REACH, RAISED_CELL_M, RaisedPlace, most_raised
 from leobt.geometry.reference_points import ReferenceParameters, gripper_yaw_across, inset_from_walls
 from leobt.geometry.template import Template
 
@@ -98,7 +98,7 @@ class PlanPress(_RaisedLeaf):
             pose = self._press_pose(place.xy, place.template_index, template)
             if not np.array_equal(place.xy, place.cell_xy):  # on the crest, unless inset the two presses come within d_O/4
                 at_cell = self._press_pose(place.cell_xy, place.cell_index, template)
-                if np.linalg.norm(at_cell.position[:2] - pose.position[:2]) <= self.context.scenario.leo.width_m / 4:
+                if np.linalg.norm(at_cell.position[:2] - pose.position[:2]) <= CREST_REACH * self.context.scenario.leo.width_m:
                     pose = at_cell
             if pressing is None or np.linalg.norm(pose.position[:2] - pressing) > palms_apart_m(self.context.backend):
                 self.write("/refs", dataclasses.replace(refs, pressing=pose))

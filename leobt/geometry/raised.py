@@ -22,6 +22,8 @@ from scipy.spatial import cKDTree
 
 RAISED_CELL_M = 0.02
 """The side of the top-view cells the packed points are binned in."""
+CREST_REACH = 0.25
+"""A press within this fraction of d_O of the crest meets it: the closed jaws lie across the rod."""
 
 
 @dataclass(frozen=True)
@@ -55,7 +57,7 @@ def most_raised(inside_points: np.ndarray, template_points: np.ndarray, width_m:
     best = int(np.argmax(np.where(counts >= 5, mean_excess, -np.inf)))  # a few stray points are no place
     centre = points[cell == best, :2].mean(axis=0)
     crest = crest_xy(points, centre, width_m)
-    xy = crest if np.linalg.norm(crest - centre) > width_m / 4 else centre
+    xy = crest if np.linalg.norm(crest - centre) > CREST_REACH * width_m else centre
     return RaisedPlace(xy=xy, template_index=int(tree.query(xy)[1]), excess_m=float(mean_excess[best]),
                        cell_xy=centre, cell_index=int(tree.query(centre)[1]))
 
