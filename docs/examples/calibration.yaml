@@ -37,6 +37,7 @@ safety:                    # checked before any command is sent
   start_tolerance_mm: 5
   max_tilt_deg: 5
   max_wrist_turn_deg: 360              # θ's turns from home: the gripper's cable; a UR5's wrist 3 stops at ±360°
+  max_press_force_n: 30                # a descent (Approach, Fix) stops where the TCP force has changed by this much
 
 motion:
   mode: servo              # servo: servoL every control period; path: one blended moveL

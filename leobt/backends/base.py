@@ -49,7 +49,8 @@ class CommandState(str, Enum):
 
 @dataclass(frozen=True)
 class CommandStatus:
-    """The state of an arm's last command, with the reason when it failed."""
+    """The state of an arm's last command, with the reason when it failed (or how it ended,
+    when that is worth saying: a real arm's descent stopped on contact)."""
 
     state: CommandState
     reason: str = ""

@@ -61,7 +61,7 @@ class ArmCommand(Leaf):
         if status.state is CommandState.RUNNING:
             return Status.RUNNING
         if status.state is CommandState.SUCCEEDED:
-            return self.succeed(f"{self.commanded.value}: done")
+            return self.succeed(f"{self.commanded.value}: {status.reason or 'done'}")
         if status.state is CommandState.FAILED:
             return self.fail(f"{self.commanded.value}: {status.reason or 'the backend reports a failure'}")
         return self.fail(f"{self.commanded.value}: the backend has no command running (state {status.state.value})")

@@ -8,6 +8,13 @@ Streaming advances by one sample per control period whatever the tree's tick too
 tick slows the motion down instead of making the next target jump. The measured θ is kept as
 wound (the TCP's rotation vector gives it modulo a turn), so the planner turns the wrist back
 and the safety check bounds its turns from the first pose read, taken as the home turn.
+
+A motion that goes down (Approach, Fix) ends where the arm stands once the TCP force has
+changed by ``safety.max_press_force_n`` since the motion started: the tool has met the object
+(or the floor). A UR follows its targets stiffly, and a press's target lies 6 mm below the
+object's centre line; the simulated drives stop on the object at their force limit, and so
+does the real arm now. Measured as a change, the bound does not depend on the sensor's
+offset or the payload's weight, nor on the sign convention of the reading.
 """
 
 from __future__ import annotations
@@ -46,6 +53,8 @@ class _Motion:
     waypoints: np.ndarray  # (m, 6) TCP poses for a moveL path
     speed_m_s: float
     deadline_s: float  # trajectory time allowed before the settle timeout
+    descends: bool  # the goal lies below the start: the motion ends on contact
+    start_force: np.ndarray  # the TCP force (N, box frame) when it started
     sent: int = 0
     steps: int = 0
 
@@ -70,6 +79,7 @@ class ArmDriver:
         self.closed = False
         self.holding = False
         self.measured_tcp = np.zeros(6)
+        self.measured_force = np.zeros(3)
         self.measured = config.home
         self._wound_theta: float | None = None
         self._motion: _Motion | None = None
@@ -90,9 +100,11 @@ class ArmDriver:
             if receive.isProtectiveStopped():
                 return f"protective stop on the {self.label}"
             tcp = np.array(receive.getActualTCPPose(), dtype=float)
+            force = np.array(receive.getActualTCPForce()[:3], dtype=float)
         except RuntimeError as error:
             return f"lost the connection to the {self.label}: {error}"
         self.measured_tcp = tcp
+        self.measured_force = self.config.T_box_base[:3, :3] @ force  # the reading is in the base frame
         pose = tcp_to_pose4(tcp, self.config.T_box_base)
         # θ as wound: a control period turns the tool far less than a half turn; the first
         # read is taken at the home turn
@@ -132,6 +144,8 @@ class ArmDriver:
             waypoints=self._tcp_poses(trajectory.waypoints),
             speed_m_s=max(float(np.linalg.norm(samples.velocity[:, :3], axis=1).max()), 1e-3),
             deadline_s=trajectory.duration * (PATH_TIME_FACTOR if self._cell.motion.mode == "path" else 1.0),
+            descends=bool(trajectory.goal[2] < samples.position[0, 2] - self._cell.motion.position_tolerance_m),
+            start_force=self.measured_force.copy(),
         )
         self._gripper_command = None
         self.status = CommandStatus(CommandState.RUNNING)
@@ -185,6 +199,8 @@ class ArmDriver:
             if not control.moveL(path, True):
                 raise ConnectionLost(f"the {self.label} refused the moveL path: is the control script running?")
         motion.steps += 1
+        if motion.descends and self._stopped_on_contact(motion):
+            return
         elapsed = motion.steps * self._period_s
         if elapsed < motion.deadline_s or (mode.mode == "servo" and motion.sent < len(motion.targets)):
             return
@@ -199,6 +215,21 @@ class ArmDriver:
                 f"the {self.label} did not reach {motion.goal} within {mode.settle_timeout_s:.1f} s "
                 f"of the trajectory's end: it stopped {gap * 1e3:.1f} mm away",
             )
+
+    def _stopped_on_contact(self, motion: _Motion) -> bool:
+        """Stop a descending motion where the arm stands once the TCP force has changed by the
+        press bound since it started (its status SUCCEEDED, saying so); whether it stopped."""
+        contact = float(np.linalg.norm(self.measured_force - motion.start_force))
+        bound = self._cell.safety.max_press_force_n
+        if contact < bound:
+            return False
+        self._stop_motion()
+        self.status = CommandStatus(
+            CommandState.SUCCEEDED,
+            f"stopped on contact at z = {self.measured.z * 1e3:.1f} mm, "
+            f"{motion.goal.z * 1e3:.1f} mm the target ({contact:.1f} N, max_press_force_n {bound:.0f} N)",
+        )
+        return True
 
     def _blends(self, waypoints: np.ndarray) -> list[float]:
         """Blend radii: the configured one, at most 40 % of the shorter neighbouring segment, 0 at the ends."""

@@ -93,7 +93,10 @@ class SafetyConfig:
     and angular speed and acceleration within the caps, a motion starting where the arm is
     (``start_tolerance_m``), the tool within ``max_tilt_rad`` of straight down at connection,
     its θ within ``max_wrist_turn_rad`` of its home turn (a gripper's cable, a UR5's ±360° wrist
-    3). Stops decelerate at ``stop_deceleration_m_s2``."""
+    3). Stops decelerate at ``stop_deceleration_m_s2``. While it runs, a motion that goes down
+    stops where it stands once the TCP force has changed by ``max_press_force_n`` since it
+    started: a stiff UR driven to a press's target (6 mm below the centre line) would squeeze
+    the rod, where the simulated drives stop on it (PyBullet at 20 N, MuJoCo at 60 N)."""
 
     workspace: Workspace
     max_speed_m_s: float = 0.25
@@ -104,6 +107,7 @@ class SafetyConfig:
     start_tolerance_m: float = 0.005
     max_tilt_rad: float = math.radians(5.0)
     max_wrist_turn_rad: float = math.radians(360.0)
+    max_press_force_n: float = 30.0
 
     def motion_limits(self) -> MotionLimits:
         """Per-axis planning limits whose worst case (all three axes at once) stays within the caps."""
@@ -299,6 +303,7 @@ def _safety(reader: _Reader) -> SafetyConfig:
         start_tolerance_m=reader.positive("start_tolerance_mm", 5.0) / 1e3,
         max_tilt_rad=math.radians(reader.positive("max_tilt_deg", 5.0)),
         max_wrist_turn_rad=math.radians(reader.positive("max_wrist_turn_deg", 360.0)),
+        max_press_force_n=reader.positive("max_press_force_n", 30.0),
     )
 
 
@@ -335,7 +340,7 @@ def cell_from_mapping(data: Any, where: str = "calibration") -> CellConfig:
         safety=_safety(top.section("safety", {
             "workspace_mm", "max_speed_mm_s", "max_acceleration_mm_s2", "max_angular_speed_deg_s",
             "max_angular_acceleration_deg_s2", "stop_deceleration_mm_s2", "start_tolerance_mm", "max_tilt_deg",
-            "max_wrist_turn_deg",
+            "max_wrist_turn_deg", "max_press_force_n",
         }, required=True)),
         motion=_motion(top.section("motion", {
             "mode", "frequency_hz", "lookahead_s", "gain", "blend_mm", "position_tolerance_mm",

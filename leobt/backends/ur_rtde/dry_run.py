@@ -113,6 +113,11 @@ class KinematicReceive:
     def getActualTCPPose(self) -> list[float]:
         return list(self._control.target)
 
+    def getActualTCPForce(self) -> list[float]:
+        """No force is read: nothing here touches anything, and on a twin a press ends where
+        the twin's drive stops on the object (``ArmDriver.finish_where_stopped``)."""
+        return [0.0] * 6
+
     def disconnect(self) -> None:
         """No connection to close."""
 

@@ -24,6 +24,7 @@ def test_the_example_file_reads_in_si_units():
     assert cell.motion.frequency_hz == 125.0
     assert cell.safety.max_speed_m_s == pytest.approx(0.25)
     assert math.degrees(cell.safety.max_wrist_turn_rad) == pytest.approx(360.0)
+    assert cell.safety.max_press_force_n == pytest.approx(30.0)
     # the camera looks straight down: its optical axis is −k_B
     np.testing.assert_allclose(cell.camera.T_box_camera[:3, 2], [0.0, 0.0, -1.0], atol=1e-12)
 
@@ -31,6 +32,10 @@ def test_the_example_file_reads_in_si_units():
 def test_the_wrist_turn_bound_is_read_in_degrees(write_calibration):
     cell = load_calibration(write_calibration({"safety": {"max_wrist_turn_deg": 270}}))
     assert cell.safety.max_wrist_turn_rad == pytest.approx(math.radians(270.0))
+
+
+def test_the_press_force_bound_is_read_in_newtons(write_calibration):
+    assert load_calibration(write_calibration({"safety": {"max_press_force_n": 12.5}})).safety.max_press_force_n == 12.5
 
 
 def test_e_series_streams_at_500_hz(write_calibration):
@@ -53,6 +58,7 @@ def test_planning_limits_keep_a_diagonal_motion_within_the_speed_and_acceleratio
         ({"motion": {"lookahead_s": 0.5}}, "'lookahead_s' is 0.5; accepted: 0.03 to 0.2"),
         ({"controller": "cb2"}, "'controller' is 'cb2'; accepted: cb3, e-series"),
         ({"safety": {"max_wrist_turn_deg": 0}}, "'max_wrist_turn_deg'"),
+        ({"safety": {"max_press_force_n": -5}}, "'max_press_force_n'"),
         ({"safety": {"workspace_mm": {"lower": [0, 0, 0], "upper": [100, 100]}}}, "'upper' must be a list of 3 numbers"),
         ({"safety": {"workspace_mm": {"lower": [0, 0, 0], "upper": [100, -100, 100]}}}, "workspace axis y"),
         ({"camera": {"pose": {"matrix": [[2, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}}}, "not a rotation"),

@@ -261,3 +261,50 @@ def test_capture_and_the_cell_geometry_come_from_the_camera_and_the_calibration(
         assert row[4] == row[5] == backend.cell.arms[arm].gripper.radius_m and row[6] == 0.0
     assert backend.base_xy(Arm.LEFT) == pytest.approx([-0.435, -0.05])
     assert math.isclose(backend.home_pose(Arm.RIGHT).x, 0.195)
+
+
+def surface(backend, arm, height_m, stiffness_n_m, bias_n=0.0):
+    """A TCP force reading (base frame) from a surface at box height ``height_m`` pushing the
+    tool up in proportion to how far below it the tool is, plus a constant sensor offset."""
+    config = backend.cell.arms[arm]
+    up = np.linalg.inv(config.T_box_base)[:3, :3] @ np.array([0.0, 0.0, 1.0])  # box z in the base frame
+
+    def force_at(tcp):
+        depth = max(0.0, height_m - tcp_to_pose4(tcp, config.T_box_base).z)
+        return [*(up * (stiffness_n_m * depth + bias_n)), 0.0, 0.0, 0.0]
+
+    return force_at
+
+
+def test_a_descent_stops_on_contact_at_the_press_force_bound(real_backend):
+    backend, fakes = real_backend()
+    home = backend.home_pose(Arm.LEFT)
+    fakes.arms[Arm.LEFT].receive.force_at = surface(backend, Arm.LEFT, home.z - 0.05, 3000.0)
+    trajectory = move(backend, Arm.LEFT, [0.0, 0.0, -0.1, 0.0])  # 50 mm into the surface
+    run_until_done(backend)
+    status = backend.command_status(Arm.LEFT)
+    assert status.state is CommandState.SUCCEEDED and "stopped on contact" in status.reason
+    # 30 N on 3 N/mm: 10 mm into it, give or take the last control period's travel
+    assert backend.pose(Arm.LEFT).z == pytest.approx(home.z - 0.06, abs=0.002)
+    control = fakes.arms[Arm.LEFT].control
+    assert control.names()[-1] == "servoStop"
+    assert len(control.args("servoL")) < len(trajectory.sample_times(125.0))  # the rest is never sent
+
+
+def test_an_offset_force_and_a_motion_that_does_not_go_down_do_not_stop(real_backend):
+    backend, fakes = real_backend()
+    home = backend.home_pose(Arm.LEFT)
+    receive = fakes.arms[Arm.LEFT].receive
+    receive.force_at = surface(backend, Arm.LEFT, 0.0, 3000.0, bias_n=50.0)  # the sensor reads 50 N all along
+    backend.step()
+    move(backend, Arm.LEFT, [0.0, 0.0, -0.1, 0.0])
+    run_until_done(backend)
+    assert backend.command_status(Arm.LEFT).state is CommandState.SUCCEEDED
+    assert backend.pose(Arm.LEFT).z == pytest.approx(home.z - 0.1, abs=1e-6)
+    # sideways and up, the arm carries on through a 60 N change (the UR's own protective stop guards it)
+    receive.force_at = surface(backend, Arm.LEFT, home.z, 3000.0)  # 300 N where it stands, falling as it rises
+    backend.step()
+    move(backend, Arm.LEFT, [0.05, 0.0, 0.08, 0.0])
+    run_until_done(backend)
+    assert backend.command_status(Arm.LEFT).state is CommandState.SUCCEEDED
+    assert backend.pose(Arm.LEFT).z == pytest.approx(home.z - 0.02, abs=1e-6)

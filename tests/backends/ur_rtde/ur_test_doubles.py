@@ -2,7 +2,8 @@
 
 ``FakeRTDEControl`` records each call as ``(name, args)`` and keeps the commanded target;
 ``FakeRTDEReceive`` reports that target as the measured TCP pose (an arm that tracks
-perfectly), unless a test stops it (protective stop) or cuts it (disconnect).
+perfectly), unless a test stops it (protective stop) or cuts it (disconnect), and a TCP force
+that a test may set as a function of that pose (a surface to press on).
 ``FakeRobotiqServer`` is a loopback TCP server that answers the Robotiq URCap protocol.
 """
 
@@ -113,6 +114,7 @@ class FakeRTDEReceive:
         self.protective_stop = False
         self.connected = True
         self.raise_on_read = False
+        self.force_at = lambda tcp: [0.0] * 6  # the TCP force (base frame) the arm reads at a TCP pose
 
     def isConnected(self) -> bool:
         return self.connected
@@ -128,6 +130,9 @@ class FakeRTDEReceive:
             raise RuntimeError("RTDE receive: connection reset by peer")
         self.control.advance_path()
         return list(self.control.target)
+
+    def getActualTCPForce(self) -> list[float]:
+        return list(self.force_at(self.control.target))
 
     def disconnect(self) -> None:
         self.connected = False
