@@ -127,7 +127,8 @@ def _mean_sd(values: list[float]) -> tuple[float | None, float | None]:
 
 
 def summarise(object_spec: str, box_spec: str, reports: list[dict[str, Any]]) -> dict[str, Any]:
-    """One table row: estimate accuracy, similarity, success rate, cycles, time."""
+    """One table row: estimate accuracy, similarity, success rate, cycles, time, and the
+    furthest a wrist turned from its home θ in a packed run (what a real cell must allow)."""
     length_pct = [r["length_mm"] / r["length_true_mm"] * 100 for r in reports if r.get("length_mm")]
     width_pct = [r["width_mm"] / r["width_true_mm"] * 100 for r in reports if r.get("width_mm")]
     packed = [r for r in reports if r.get("success")]
@@ -140,6 +141,7 @@ def summarise(object_spec: str, box_spec: str, reports: list[dict[str, Any]]) ->
         "cycles": _mean_sd([r.get("cycles") for r in packed])[0],
         "wall_time_s": _mean_sd([r.get("wall_time_s") for r in reports])[0],
         "sim_time_s": _mean_sd([r.get("sim_time_s") for r in reports])[0],
+        "max_wrist_turn_deg": max((max(r["max_wrist_turn_deg"].values()) for r in packed if r.get("max_wrist_turn_deg")), default=None),
         "failures": sorted({r.get("reason", "") for r in reports if not r.get("success")})[:3],
     }
 
@@ -173,15 +175,18 @@ def markdown(result: dict[str, Any], command: str) -> str:
         paper_w = f"{paper[2]:.2f} ± {paper[3]:.2f}" if paper else "—"
         lines.append(f"| {row['object']} | {row['box']} | {_pm(row['length_pct'])} | {paper_l} | {_pm(row['width_pct'])} | {paper_w} |")
     lines += ["", "## Packing: success, cycles, similarity of the packed object to the template", "",
-              "| object | box | packed | cycles | μ (mm) | paper μ | σ² (mm²) | paper σ² | 3-σ % | paper 3-σ % | wall s/run | sim s/run |",
-              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+              "wrist °: the furthest either wrist turned from its home θ in a packed run (the ur_rtde "
+              "backend refuses a motion past `max_wrist_turn_deg`, 360 by default).", "",
+              "| object | box | packed | cycles | μ (mm) | paper μ | σ² (mm²) | paper σ² | 3-σ % | paper 3-σ % | wall s/run | sim s/run | wrist ° |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for row in result["rows"]:
         paper = SIMILARITY.get(row["object"])
         p_mu, p_var, p_ci = (f"{paper[0]:.1f}", f"{paper[1]:.3f}", f"{paper[2]:.2f}") if paper else ("—",) * 3
         lines.append(
             f"| {row['object']} | {row['box']} | {row['successes']}/{row['runs']} | {_fmt(row['cycles'])} | "
             f"{_fmt(row['similarity_mean_mm'])} | {p_mu} | {_fmt(row['similarity_var_mm2'], 3)} | {p_var} | "
-            f"{_fmt(row['similarity_3sigma_pct'], 2)} | {p_ci} | {_fmt(row['wall_time_s'])} | {_fmt(row['sim_time_s'])} |"
+            f"{_fmt(row['similarity_3sigma_pct'], 2)} | {p_ci} | {_fmt(row['wall_time_s'])} | {_fmt(row['sim_time_s'])} | "
+            f"{_fmt(row.get('max_wrist_turn_deg'), 0)} |"
         )
     if result["refused"]:
         lines += ["", "## Refused (longer than the box's Spiral capacity)", ""]

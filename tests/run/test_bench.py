@@ -35,6 +35,8 @@ def test_matrix_runs_seeds_in_workers_refuses_over_capacity_and_writes_tables(tm
     write_results(result, tmp_path, "leobt bench --objects PEF-972 NL-600")
     table = (tmp_path / "bench.md").read_text()
     assert "| PEF-972 | 270x207x80 | 2/2 |" in table and "98.80 ± 0.81" in table  # the paper's length figure beside ours
+    wrist = max(max(r["max_wrist_turn_deg"].values()) for r in result["runs"])
+    assert row["max_wrist_turn_deg"] == wrist and table.split("| PEF-972 | 270x207x80 |")[2].rstrip().split("\n")[0].endswith(f"| {wrist:.0f} |")
     assert "NL-600 in 270x207x80" in table
     assert f"numpy {np.__version__}" in table  # the versions the figures were made with
     assert json.loads((tmp_path / "bench.json").read_text())["rows"][0]["successes"] == 2
