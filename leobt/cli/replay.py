@@ -2,7 +2,9 @@
 
 Without ``--tick`` the diagram shows the first tick at which a node failed: where a failed run
 usually begins to go wrong. The failing node and its message are printed too, and, when a
-later failure ended the run (the first was recovered from), that one as well.
+later failure ended the run (the first was recovered from), that one as well. ``--story``
+prints the run's story first: every look, plan and check, and every failed action, in order
+(leobt.report.story).
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from leobt.errors import LeobtError
+from leobt.report.story import format_story, run_story
 from leobt.run.trace import Trace, TraceEvent, read_trace
 from leobt.tree import load_tree
 from leobt.tree.registry import registry
@@ -67,11 +70,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", type=Path, help="the diagram to write: FILE.svg, FILE.png or FILE.dot")
     parser.add_argument("--ascii", action="store_true", help="print a unicode outline with the statuses")
     parser.add_argument("--collapse", action="store_true", help="draw each subtree as one node")
+    parser.add_argument("--story", action="store_true",
+                        help="print the run's story: each look, plan, check and failed action with its tick, time and message")
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.output is None and not args.ascii:
-        raise LeobtError("nothing to draw to: give -o FILE.svg|png|dot or --ascii")
+    if args.output is None and not args.ascii and not args.story:
+        raise LeobtError("nothing to show: give -o FILE.svg|png|dot, --ascii or --story")
     trace = read_trace(args.trace)
     tree_file = Path(trace.header.get("tree", ""))
     if not tree_file.is_file():
@@ -90,6 +95,8 @@ def run(args: argparse.Namespace) -> int:
     unknown = sorted(p for p in statuses if p not in known and p.rsplit("/", 1)[0] not in known)
     if unknown:
         raise LeobtError(f"{tree_file} changed since the run: the trace names nodes it lacks ({', '.join(unknown[:3])})")
+    if args.story:
+        print("\n".join(format_story(run_story(trace, spec))))
     at = next((e.time_s for e in trace.events if e.tick >= tick), 0.0)
     print(f"tick {tick} (t = {at:.3f} s) of {trace.last_tick}")
     if failure is None:

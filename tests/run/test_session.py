@@ -19,7 +19,9 @@ from leobt.geometry.template import spiral_template
 from leobt.perception.synthetic import Rod, render
 from leobt.cli.main import main
 from leobt.run.session import RunOptions, run_packing
-from leobt.run.trace import read_trace
+from leobt.report.story import format_story, run_story
+from leobt.run.trace import Trace, TraceEvent, read_trace
+from leobt.tree import load_tree
 from leobt.scenario import Scenario
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
@@ -83,6 +85,32 @@ def test_replay_draws_the_tree_at_a_tick(scenario, tmp_path, scripted_registered
     running = [node for node, status in statuses.items() if status == "RUNNING"]
     assert "pack" in running and all(f"  {statuses[n]}" in out for n in ("pack",))
     assert main(["replay", str(tmp_path / "trace.jsonl"), "--tick", "999999", "--ascii"]) == 2
+
+
+def test_replay_tells_the_runs_story_looks_plans_and_checks_not_the_motions(scenario, tmp_path, scripted_registered, capsys):
+    run_packing(RunOptions(tree=TREES / "pack.yaml", scenario=scenario, backend="scripted", out_dir=tmp_path,
+                           progress=False, backend_options={"frames": frames(scenario)}))
+    assert main(["replay", str(tmp_path / "trace.jsonl"), "--story"]) == 0
+    story = capsys.readouterr().out.splitlines()
+    looks = [line for line in story if "/observe " in line]
+    assert looks and "mm outside" in looks[0] and " SUCCESS " in looks[0]
+    assert any("plan_references" in line and "p^L = p*_" in line for line in story)
+    assert any("e_converged" in line and "SUCCESS" in line for line in story)
+    assert not any(line.rstrip().endswith(": done") for line in story)  # the motions' "left: done" are left out
+    ticks = [int(line.split()[0]) for line in story[1:] if line.split()[0].isdigit()]
+    assert len(ticks) > 10 and ticks == sorted(ticks)
+
+
+def test_a_story_tells_a_retried_node_once_with_its_count_and_a_failed_motion_with_its_reason():
+    spec = load_tree(TREES / "pack.yaml")
+    look = "pack/rounds/round/cycles/cycle/look/still-look/object_at_rest"
+    hover = "pack/rounds/round/cycles/cycle/grasp-tries/plan-and-grasp/grasp/hover-grasp/hover"
+    events = [TraceEvent(10 + k, 0.5 * k, look, "FAILURE", f"object moving: P^O moved {9 - k}.0 mm in 0.50 s") for k in range(4)]
+    events += [TraceEvent(20, 5.0, hover, "SUCCESS", "left: done"), TraceEvent(30, 6.0, hover, "FAILURE", "left: protective stop")]
+    lines = run_story(Trace({}, events), spec)
+    assert [(line.node, line.status, line.repeats) for line in lines] == [(look, "FAILURE", 4), (hover, "FAILURE", 1)]
+    assert lines[0].tick == 10 and lines[0].message.startswith("object moving: P^O moved 6.0 mm")  # the first tick, the last message
+    assert "(×4, the last:)" in format_story(lines)[1] and "protective stop" in format_story(lines)[2]
 
 
 def test_replay_of_a_run_whose_e_did_not_converge_shows_that_not_a_loops_first_not_yet(scenario, tmp_path, capsys,
