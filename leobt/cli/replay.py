@@ -16,7 +16,7 @@ from pathlib import Path
 from leobt.errors import LeobtError
 from leobt.report.story import format_story, run_story
 from leobt.run.trace import Trace, TraceEvent, read_trace
-from leobt.tree import load_tree
+from leobt.run.traced_tree import traced_tree
 from leobt.tree.registry import registry
 from leobt.tree.render import to_ascii, write_diagram
 from leobt.tree.spec import TreeSpec
@@ -78,10 +78,7 @@ def run(args: argparse.Namespace) -> int:
     if args.output is None and not args.ascii and not args.story:
         raise LeobtError("nothing to show: give -o FILE.svg|png|dot, --ascii or --story")
     trace = read_trace(args.trace)
-    tree_file = Path(trace.header.get("tree", ""))
-    if not tree_file.is_file():
-        raise LeobtError(f"{args.trace}: the traced tree {tree_file} is no longer there to draw")
-    spec = load_tree(tree_file)
+    spec = traced_tree(trace.header, args.trace)
     failure = first_real_failure(trace, spec)
     if args.tick is not None:
         if not 0 <= args.tick <= trace.last_tick:
@@ -94,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
     # a movement node runs as two py_trees nodes (gripper, then end effector) below its own path
     unknown = sorted(p for p in statuses if p not in known and p.rsplit("/", 1)[0] not in known)
     if unknown:
-        raise LeobtError(f"{tree_file} changed since the run: the trace names nodes it lacks ({', '.join(unknown[:3])})")
+        raise LeobtError(f"{spec.file} changed since the run: the trace names nodes it lacks ({', '.join(unknown[:3])})")
     if args.story:
         print("\n".join(format_story(run_story(trace, spec))))
     at = next((e.time_s for e in trace.events if e.tick >= tick), 0.0)

@@ -27,6 +27,7 @@ from leobt.report.outcome import RunRecord, collect_outcome, write_outputs
 from leobt.run.progress import ProgressLine, ProgressState
 from leobt.run.recording import FrameRecorder
 from leobt.run.trace import TraceRecorder
+from leobt.run.traced_tree import tree_sources
 from leobt.scenario import Scenario
 from leobt.tree.builder import build_tree, check_capabilities
 from leobt.tree.loader import load_tree
@@ -91,7 +92,7 @@ def run_packing(options: RunOptions) -> RunResult:
             trace_stream,
             tree.root,
             {"tree": str(options.tree.resolve()), "object": scenario.leo.name, "box": scenario.box.name,
-             "backend": options.backend, "seed": scenario.seed},
+             "backend": options.backend, "seed": scenario.seed, **tree_sources(spec)},
         )
         ticks = 0
         while True:

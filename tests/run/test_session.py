@@ -101,6 +101,21 @@ def test_replay_tells_the_runs_story_looks_plans_and_checks_not_the_motions(scen
     assert len(ticks) > 10 and ticks == sorted(ticks)
 
 
+def test_a_trace_carries_its_tree_so_replay_works_after_the_tree_file_changed_or_went(scenario, tmp_path, scripted_registered,
+                                                                                      capsys):
+    trees = tmp_path / "trees"
+    trees.mkdir()
+    for source in TREES.glob("*.yaml"):
+        (trees / source.name).write_text(source.read_text())
+    out = tmp_path / "run"
+    run_packing(RunOptions(tree=trees / "pack.yaml", scenario=scenario, backend="scripted", out_dir=out,
+                           progress=False, backend_options={"frames": frames(scenario)}))
+    (trees / "grasp.yaml").write_text("root: {success: {}}\n")  # a subtree edited since the run
+    (trees / "pack.yaml").unlink()
+    assert main(["replay", str(out / "trace.jsonl"), "--ascii"]) == 0
+    assert "hover-grasp" in capsys.readouterr().out  # the grasp subtree as it was run
+
+
 def test_a_story_tells_a_retried_node_once_with_its_count_and_a_failed_motion_with_its_reason():
     spec = load_tree(TREES / "pack.yaml")
     look = "pack/rounds/round/cycles/cycle/look/still-look/object_at_rest"
