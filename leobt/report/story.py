@@ -66,10 +66,11 @@ def run_story(trace: Trace, spec: TreeSpec) -> list[StoryLine]:
 
 
 def format_story(lines: list[StoryLine], width: int = 48) -> list[str]:
-    """The story as text: tick, time, the node's path (its last ``width`` characters), status, message."""
-    out = [f"{'tick':>6} {'t (s)':>8}  {'node':<{width}}  {'status':<7}  message"]
+    """The story as text: tick, time, the node's path (its last ``width`` characters), status
+    (×n when it ended so n times in a row), message."""
+    out = [f"{'tick':>6} {'t (s)':>8}  {'node':<{width}}  {'status':<11}  message"]
     for line in lines:
         node = line.node if len(line.node) <= width else "…" + line.node[-(width - 1):]
-        repeats = f" (×{line.repeats}, the last:)" if line.repeats > 1 else ""
-        out.append(f"{line.tick:>6} {line.time_s:>8.2f}  {node:<{width}}  {line.status:<7} {repeats} {line.message}".rstrip())
+        status = line.status + (f"×{line.repeats}" if line.repeats > 1 else "")
+        out.append(f"{line.tick:>6} {line.time_s:>8.2f}  {node:<{width}}  {status:<11}  {line.message}".rstrip())
     return out

@@ -125,7 +125,7 @@ def test_a_story_tells_a_retried_node_once_with_its_count_and_a_failed_motion_wi
     lines = run_story(Trace({}, events), spec)
     assert [(line.node, line.status, line.repeats) for line in lines] == [(look, "FAILURE", 4), (hover, "FAILURE", 1)]
     assert lines[0].tick == 10 and lines[0].message.startswith("object moving: P^O moved 6.0 mm")  # the first tick, the last message
-    assert "(×4, the last:)" in format_story(lines)[1] and "protective stop" in format_story(lines)[2]
+    assert "FAILURE×4" in format_story(lines)[1] and "protective stop" in format_story(lines)[2]
 
 
 def test_replay_of_a_run_whose_e_did_not_converge_shows_that_not_a_loops_first_not_yet(scenario, tmp_path, capsys,
