@@ -146,6 +146,32 @@ def summarise(object_spec: str, box_spec: str, reports: list[dict[str, Any]]) ->
     }
 
 
+def ending_node(reason: str) -> str:
+    """What ended a failed run, from its reason: "backend fault", or the failing node's name (the
+    last part of its path: next_cycle, e_converged, close, ...)."""
+    if "backend fault" in reason:
+        return "backend fault"
+    path = reason.partition(": ")[0]
+    return path.rsplit("/", 1)[-1] or "unknown"
+
+
+def failures_by_ending(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The failed runs grouped by what ended them, most first: how many, in which combinations
+    (with their counts), and one run's reason as an example."""
+    groups: dict[str, list[dict[str, Any]]] = {}
+    for run in runs:
+        if not run.get("success"):
+            groups.setdefault(ending_node(run.get("reason", "")), []).append(run)
+    rows = []
+    for node, failed in sorted(groups.items(), key=lambda item: (-len(item[1]), item[0])):
+        pairs: dict[str, int] = {}
+        for run in failed:
+            pair = f"{run.get('object', '?')} in {run.get('box', '?')}"
+            pairs[pair] = pairs.get(pair, 0) + 1
+        rows.append({"node": node, "runs": len(failed), "pairs": pairs, "example": failed[0].get("reason", "")})
+    return rows
+
+
 def _fmt(value: float | None, digits: int = 1) -> str:
     return "—" if value is None else f"{value:.{digits}f}"
 
@@ -191,6 +217,14 @@ def markdown(result: dict[str, Any], command: str) -> str:
     if result["refused"]:
         lines += ["", "## Refused (longer than the box's Spiral capacity)", ""]
         lines += [f"- {r['object']} in {r['box']}" for r in result["refused"]]
+    endings = failures_by_ending(result["runs"])
+    if endings:
+        lines += ["", "## What ended the failed runs", "",
+                  "| ended by | runs | combinations (runs) | one of them |", "| --- | --- | --- | --- |"]
+        for ending in endings:
+            pairs = ", ".join(f"{pair} ({count})" for pair, count in ending["pairs"].items())
+            example = ending["example"].partition(": ")[2] or ending["example"]
+            lines.append(f"| {ending['node']} | {ending['runs']} | {pairs} | {example[:140].replace('|', '/')} |")
     failures = [(row["object"], row["box"], reason) for row in result["rows"] for reason in row["failures"]]
     if failures:
         lines += ["", "## Why runs failed (up to three reasons per combination)", ""]

@@ -11,7 +11,7 @@ from test_behaviors import frames
 from test_session import NO_TRUTH
 
 from leobt.backends import registry
-from leobt.bench.matrix import run_matrix, write_results
+from leobt.bench.matrix import failures_by_ending, markdown, run_matrix, write_results
 from leobt.bench.plot import plot_success, success_grid
 from leobt.cli.main import main
 
@@ -119,3 +119,22 @@ def test_an_object_of_a_material_nobody_defined_is_refused_with_exit_2(tmp_path,
     assert main(["bench", "--objects", "EVA-250", "--out", str(tmp_path / "b")]) == 2
     assert "unknown material 'EVA'" in capsys.readouterr().err
     assert not (tmp_path / "b").exists()
+
+
+def test_the_failed_runs_are_grouped_by_what_ended_them():
+    runs = [
+        {"success": True, "object": "PEF-972-38", "box": "270x207x80"},
+        {"success": False, "object": "SCF-972-34", "box": "270x207x80",
+         "reason": "pack/rounds/round/cycles/cycle/next_cycle: cycle 7 would exceed max_cycles = 6: the object is still not packed"},
+        {"success": False, "object": "SCF-972-34", "box": "270x207x80",
+         "reason": "pack/rounds/round/cycles/cycle/next_cycle: cycle 7 would exceed max_cycles = 6: the object is still not packed"},
+        {"success": False, "object": "NL-600-98", "box": "314x232x80",
+         "reason": "pack/rounds/round/cycles/cycle/next_cycle: cycle 7 would exceed max_cycles = 6: the object is still not packed"},
+        {"success": False, "object": "NL-600-98", "box": "314x232x80",
+         "reason": "pack/.../release/leave/leave: right: backend fault: the left gripper's palm went 7.9 mm into the right gripper"},
+    ]
+    endings = failures_by_ending(runs)
+    assert [(e["node"], e["runs"]) for e in endings] == [("next_cycle", 3), ("backend fault", 1)]
+    assert endings[0]["pairs"] == {"SCF-972-34 in 270x207x80": 2, "NL-600-98 in 314x232x80": 1}
+    table = markdown({"backend": "scripted", "seeds": 2, "wall_time_s": 1.0, "rows": [], "refused": [], "runs": runs}, "leobt bench")
+    assert "| next_cycle | 3 | SCF-972-34 in 270x207x80 (2), NL-600-98 in 314x232x80 (1) | cycle 7 would exceed" in table
