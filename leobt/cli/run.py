@@ -96,4 +96,6 @@ def run(args: argparse.Namespace) -> int:
     result = run_packing(options)
     written = sorted(path.name for path in out.iterdir() if path.is_file())
     print(f"outputs in {out}/: {', '.join(written)}")
+    if not result.success and (out / "trace.jsonl").is_file():
+        print(f"why: leobt replay {out / 'trace.jsonl'} --story -o {out / 'why.svg'}")
     return result.exit_code

@@ -1,6 +1,7 @@
 """The run trace: every node status (or message) change with its tick and time, as JSON lines.
 
-The first line is a header naming the tree file, so ``leobt replay`` can draw the tree again;
+The first line is a header naming the tree file and carrying its files' text (traced_tree), so
+``leobt replay`` can draw the tree again;
 each further line is ``{"tick", "time_s", "node", "status", "message"}``. The recorder diffs
 every node's status after each tick rather than hooking the nodes: a logger observes
 transitions without touching what it observes.
