@@ -196,8 +196,13 @@ def test_a_failed_action_fails_the_run_and_replay_shows_it(scenario, tmp_path, c
     assert (tmp_path / "failure.png").read_bytes()[:4] == b"\x89PNG"
 
 
+def failing_seen(scenario, gui=False):
+    """The failing cell with the synthetic frames of a packing, for a run from the command line."""
+    return failing(scenario, frames=frames(scenario))
+
+
 def test_a_failed_run_says_how_to_see_why_and_that_command_works(tmp_path, capsys, monkeypatch):
-    monkeypatch.setitem(registry.BUILTIN_BACKENDS, "failing", f"{__name__}:failing")
+    monkeypatch.setitem(registry.BUILTIN_BACKENDS, "failing", f"{__name__}:failing_seen")
     monkeypatch.setitem(registry.BUILTIN_CAPABILITIES, "failing", NO_TRUTH)
     out = tmp_path / "run"
     argv = ["run", str(TREES / "pack.yaml"), "--object", "PEF-972", "--box", "270x207x80", "--backend", "failing",
