@@ -58,6 +58,8 @@ def run_story(trace: Trace, spec: TreeSpec) -> list[StoryLine]:
         if node_type not in told and not (event.status == "FAILURE" and kind == "action"):
             continue
         last = lines[-1] if lines else None
+        if last is not None and not event.message and last.node.startswith(event.node + "/") and last.tick == event.tick:
+            continue  # a movement failing with its primitive, which said why
         if last is not None and (last.node, last.status) == (event.node, event.status):
             lines[-1] = StoryLine(last.tick, last.time_s, last.node, last.status, event.message, last.repeats + 1)
         else:

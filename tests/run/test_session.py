@@ -210,7 +210,10 @@ def test_a_failed_run_says_how_to_see_why_and_that_command_works(tmp_path, capsy
     assert main(argv) == 1
     hint = next(line for line in capsys.readouterr().out.splitlines() if line.startswith("why: leobt replay"))
     assert main(hint.split()[2:]) == 0
-    assert "first failure" in capsys.readouterr().out and (out / "why.svg").is_file()
+    told = capsys.readouterr().out
+    assert "first failure" in told and (out / "why.svg").is_file()
+    failed = [line for line in told.splitlines() if " FAILURE" in line and "nothing_outside_box" not in line]
+    assert failed and all(line.rstrip().endswith("protective stop") for line in failed)  # once each, with the reason
 
 
 @pytest.mark.parametrize(
