@@ -9,7 +9,7 @@ tick slows the motion down instead of making the next target jump. The measured 
 wound (the TCP's rotation vector gives it modulo a turn), so the planner turns the wrist back
 and the safety check bounds its turns from the first pose read, taken as the home turn.
 
-A motion that goes down (Approach, Fix) ends where the arm stands once the TCP force has
+A motion that goes straight down (Approach, Fix) ends where the arm stands once the TCP force has
 changed by ``safety.max_press_force_n`` since the motion started: the tool has met the object
 (or the floor). A UR follows its targets stiffly, and a press's target lies 6 mm below the
 object's centre line; the simulated drives stop on the object at their force limit, and so
@@ -53,7 +53,7 @@ class _Motion:
     waypoints: np.ndarray  # (m, 6) TCP poses for a moveL path
     speed_m_s: float
     deadline_s: float  # trajectory time allowed before the settle timeout
-    descends: bool  # the goal lies below the start: the motion ends on contact
+    descends: bool  # straight down (Approach, Fix): the motion ends on contact
     start_force: np.ndarray  # the TCP force (N, box frame) when it started
     sent: int = 0
     steps: int = 0
@@ -144,7 +144,7 @@ class ArmDriver:
             waypoints=self._tcp_poses(trajectory.waypoints),
             speed_m_s=max(float(np.linalg.norm(samples.velocity[:, :3], axis=1).max()), 1e-3),
             deadline_s=trajectory.duration * (PATH_TIME_FACTOR if self._cell.motion.mode == "path" else 1.0),
-            descends=bool(trajectory.goal[2] < samples.position[0, 2] - self._cell.motion.position_tolerance_m),
+            descends=self._straight_down(samples.position[0], trajectory.goal),
             start_force=self.measured_force.copy(),
         )
         self._gripper_command = None
@@ -215,6 +215,13 @@ class ArmDriver:
                 f"the {self.label} did not reach {motion.goal} within {mode.settle_timeout_s:.1f} s "
                 f"of the trajectory's end: it stopped {gap * 1e3:.1f} mm away",
             )
+
+    def _straight_down(self, start: np.ndarray, goal: np.ndarray) -> bool:
+        """Whether a motion goes straight down (Approach, Fix): its goal below its start, at the
+        same x, y. A Hover that ends lower is not stopped on contact: it would report arriving
+        where it did not (the controller's protective stop guards it)."""
+        tolerance = self._cell.motion.position_tolerance_m
+        return bool(goal[2] < start[2] - tolerance and np.linalg.norm(goal[:2] - start[:2]) <= tolerance)
 
     def _stopped_on_contact(self, motion: _Motion) -> bool:
         """Stop a descending motion where the arm stands once the TCP force has changed by the

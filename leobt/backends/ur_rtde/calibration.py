@@ -93,7 +93,7 @@ class SafetyConfig:
     and angular speed and acceleration within the caps, a motion starting where the arm is
     (``start_tolerance_m``), the tool within ``max_tilt_rad`` of straight down at connection,
     its θ within ``max_wrist_turn_rad`` of its home turn (a gripper's cable, a UR5's ±360° wrist
-    3). Stops decelerate at ``stop_deceleration_m_s2``. While it runs, a motion that goes down
+    3). Stops decelerate at ``stop_deceleration_m_s2``. While it runs, a motion straight down
     stops where it stands once the TCP force has changed by ``max_press_force_n`` since it
     started: a stiff UR driven to a press's target (6 mm below the centre line) would squeeze
     the rod, where the simulated drives stop on it (PyBullet at 20 N, MuJoCo at 60 N)."""

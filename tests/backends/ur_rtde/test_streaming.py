@@ -308,3 +308,9 @@ def test_an_offset_force_and_a_motion_that_does_not_go_down_do_not_stop(real_bac
     run_until_done(backend)
     assert backend.command_status(Arm.LEFT).state is CommandState.SUCCEEDED
     assert backend.pose(Arm.LEFT).z == pytest.approx(home.z - 0.02, abs=1e-6)
+    # and so does a move down and sideways (a Hover): stopped, it would report arriving where it did not
+    receive.force_at = surface(backend, Arm.LEFT, home.z - 0.03, 3000.0)
+    move(backend, Arm.LEFT, [0.05, 0.0, -0.06, 0.0])
+    run_until_done(backend)
+    assert backend.command_status(Arm.LEFT).state is CommandState.SUCCEEDED
+    assert backend.pose(Arm.LEFT).z == pytest.approx(home.z - 0.08, abs=1e-6)
