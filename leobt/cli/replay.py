@@ -23,12 +23,11 @@ from leobt.tree.spec import TreeSpec
 
 def _action_test(spec: TreeSpec) -> Callable[[str], bool]:
     """Whether a traced path is an action; conditions fail as part of the control flow (a loop's "not yet")."""
-    kinds = {node.path: registry()[node.type].kind for node in spec.walk()}
+    type_at = spec.traced_types()
 
     def is_action(path: str) -> bool:
-        if path in kinds:
-            return kinds[path] == "action"
-        return path.rsplit("/", 1)[0] in kinds  # a movement's gripper or end-effector primitive
+        node_type = type_at(path)
+        return node_type is not None and registry()[node_type].kind == "action"
 
     return is_action
 
@@ -87,9 +86,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         tick = failure.tick if failure is not None else trace.last_tick
     statuses = trace.statuses_at(tick)
-    known = {node.path for node in spec.walk()}
-    # a movement node runs as two py_trees nodes (gripper, then end effector) below its own path
-    unknown = sorted(p for p in statuses if p not in known and p.rsplit("/", 1)[0] not in known)
+    type_at = spec.traced_types()  # a movement runs as two py_trees nodes below its own path
+    unknown = sorted(p for p in statuses if type_at(p) is None)
     if unknown:
         raise LeobtError(f"{spec.file} changed since the run: the trace names nodes it lacks ({', '.join(unknown[:3])})")
     if args.story:

@@ -45,17 +45,15 @@ def _told_types() -> frozenset[str]:
 def run_story(trace: Trace, spec: TreeSpec) -> list[StoryLine]:
     """The story of a traced run of the tree ``spec``: the finished results of its planner
     leaves, and the failures of its other actions (a movement's primitives below its path)."""
-    types = {node.path: node.type for node in spec.walk()}
+    type_at = spec.traced_types()
     told = _told_types()
+    actions = {name for name, node_type in registry().items() if node_type.kind == "action"}
     lines: list[StoryLine] = []
     for event in trace.events:
-        if event.status not in ("SUCCESS", "FAILURE"):
+        node_type = type_at(event.node)
+        if event.status not in ("SUCCESS", "FAILURE") or node_type is None:
             continue
-        node_type = types.get(event.node) or types.get(event.node.rsplit("/", 1)[0])
-        if node_type is None:
-            continue
-        kind = registry()[node_type].kind
-        if node_type not in told and not (event.status == "FAILURE" and kind == "action"):
+        if node_type not in told and not (event.status == "FAILURE" and node_type in actions):
             continue
         last = lines[-1] if lines else None
         if last is not None and not event.message and last.node.startswith(event.node + "/") and last.tick == event.tick:

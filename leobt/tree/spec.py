@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -51,6 +51,17 @@ class TreeSpec:
 
     def walk(self) -> Iterator[NodeSpec]:
         return self.root.walk()
+
+    def traced_types(self) -> Callable[[str], str | None]:
+        """The node type at a path a trace names: the node's own, or for the gripper and
+        end-effector primitives a movement runs as (traced below its path) the movement's;
+        None for a path the tree lacks."""
+        types = {node.path: node.type for node in self.walk()}
+
+        def type_at(path: str) -> str | None:
+            return types.get(path) or types.get(path.rsplit("/", 1)[0])
+
+        return type_at
 
     def node(self, path: str) -> NodeSpec:
         """The node with this path (KeyError if none)."""
