@@ -30,7 +30,12 @@ BUILTIN_CAPABILITIES: dict[str, frozenset[Capability]] = {
 }
 
 # The pip extra that brings each built-in backend's engine, named when its import fails.
-BUILTIN_EXTRAS: dict[str, str] = {"mujoco": "mujoco", "ur_rtde": "robot"}
+BUILTIN_EXTRAS: dict[str, str] = {"ur_rtde": "robot"}
+
+DEFAULT_SIMULATOR = "mujoco"
+"""The engine a run, a bench and a dry run's twin take without ``--backend``: the one the
+paper's experiment packs on (docs/bench/mujoco.md: 229 of 250 runs, PEF-972 in 270x207x80 on
+10 of 10 seeds; PyBullet packs 29 of 50 and not PEF-972, docs/bench/pybullet.md)."""
 
 
 class BackendError(LeobtError):

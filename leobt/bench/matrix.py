@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from leobt.backends.registry import DEFAULT_SIMULATOR
 from leobt.bench.paper_tables import ACCURACY, SIMILARITY
 from leobt.bench.plot import plot_success
 from leobt.catalog import Material, parse_box, parse_object
@@ -84,7 +85,7 @@ def _progress(done: int, total: int, started: float, last: dict[str, Any]) -> No
 
 def run_matrix(
     objects: list[str], boxes: list[str], seeds: int, workers: int, out_dir: Path, tree: Path,
-    backend: str = "pybullet", max_sim_time_s: float = 600.0, first_seed: int = 0, cell: Scenario | None = None,
+    backend: str = DEFAULT_SIMULATOR, max_sim_time_s: float = 600.0, first_seed: int = 0, cell: Scenario | None = None,
 ) -> dict[str, Any]:
     """Run every fitting combination for ``seeds`` seeds from ``first_seed`` on; returns what
     bench.json holds. A run is deterministic per seed, so seeds no change was tuned on (say

@@ -6,6 +6,7 @@ import argparse
 import os
 from pathlib import Path
 
+from leobt.backends.registry import DEFAULT_SIMULATOR
 from leobt.bench.matrix import run_matrix, write_results
 from leobt.catalog import PAPER_BOXES, PAPER_OBJECTS, parse_box, parse_object
 from leobt.errors import LeobtError
@@ -24,7 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="parallel worker processes (default: cores)")
     parser.add_argument("--out", type=Path, default=Path("runs/bench"), help="output folder (default runs/bench)")
     parser.add_argument("--tree", type=Path, default=Path("trees/pack.yaml"), help="the tree (default trees/pack.yaml)")
-    parser.add_argument("--backend", default="pybullet", help="pybullet (default) or mujoco")
+    parser.add_argument("--backend", default=DEFAULT_SIMULATOR, help=f"mujoco or pybullet (default {DEFAULT_SIMULATOR})")
     parser.add_argument("--max-sim-time", type=float, default=DEFAULT_MAX_SIM_TIME_S, metavar="S",
                         help=f"per-run budget of simulated seconds (default {DEFAULT_MAX_SIM_TIME_S:g})")
     parser.add_argument("--scenario", type=Path, metavar="FILE.yaml",

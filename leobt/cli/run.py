@@ -10,6 +10,7 @@ import argparse
 from dataclasses import replace
 from pathlib import Path
 
+from leobt.backends.registry import DEFAULT_SIMULATOR
 from leobt.catalog import parse_box, parse_object
 from leobt.errors import LeobtError
 from leobt.run.session import RunOptions, run_packing
@@ -23,7 +24,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--object", help="object MATERIAL-LENGTH[-WIDTH] in mm, e.g. PEF-972")
     parser.add_argument("--box", help="box LENGTHxWIDTHxHEIGHT in mm, e.g. 270x207x80")
     parser.add_argument("--scenario", type=Path, help="a scenario YAML file (docs/scenario.md); --object/--box override it")
-    parser.add_argument("--backend", default="pybullet", help="pybullet (default), mujoco or ur_rtde")
+    parser.add_argument("--backend", default=DEFAULT_SIMULATOR, help=f"mujoco, pybullet or ur_rtde (default {DEFAULT_SIMULATOR})")
     parser.add_argument("--seed", type=int, help="seed of the start jitter and camera noise (default: the scenario's, 0)")
     parser.add_argument("--arms", choices=("floating", "ur3"), help="floating grippers (default) or UR3 arms")
     parser.add_argument("--model", choices=("rod", "softbody"), help="the object's model in the simulator (default rod)")
@@ -36,7 +37,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     robot.add_argument("--calibration", type=Path, help="the cell's calibration YAML (docs/real-robot.md)")
     robot.add_argument("--dry-run", action="store_true", help="connect to no robot: print the command stream, run it on a twin")
     robot.add_argument("--frames", type=Path, help="with --dry-run: play recorded .npz frames instead of the twin's camera")
-    robot.add_argument("--twin", default="pybullet", help="with --dry-run: the simulator standing in for the cell (pybullet)")
+    robot.add_argument("--twin", default=DEFAULT_SIMULATOR,
+                       help=f"with --dry-run: the simulator standing in for the cell (default {DEFAULT_SIMULATOR})")
     robot.add_argument("--record-frames", type=Path, metavar="DIR", help="save every captured frame as .npz in DIR")
 
 

@@ -19,7 +19,7 @@ from typing import Any
 import py_trees
 from py_trees.common import Status
 
-from leobt.backends.registry import backend_capabilities, create_backend
+from leobt.backends.registry import DEFAULT_SIMULATOR, backend_capabilities, create_backend
 from leobt.behaviors.context import RunContext
 from leobt.geometry.shape_difference import ideal_shape_difference
 from leobt.geometry.template import spiral_template
@@ -39,7 +39,7 @@ class RunOptions:
 
     tree: Path
     scenario: Scenario
-    backend: str = "pybullet"
+    backend: str = DEFAULT_SIMULATOR
     out_dir: Path | None = None
     gui: bool = False
     record: bool = False

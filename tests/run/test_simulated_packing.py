@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from leobt.catalog import parse_box, parse_object
+from leobt.cli.main import main
 from leobt.cli.template import planned_placements
 from leobt.geometry.reference_points import ReferenceParameters
 from leobt.geometry.template import spiral_template
@@ -45,3 +46,13 @@ def test_a_short_rod_is_packed_into_the_box(engine, tmp_path):
     assert report["e_star_mm"] == pytest.approx(e_star_mm)
     assert abs(report["e_final_mm"] - e_star_mm) <= E_TOLERANCE * e_star_mm
     assert report["ground_truth"]["max_outside_box_mm"] == pytest.approx(0.0, abs=1.0)
+
+
+def test_a_run_without_backend_takes_mujoco(tmp_path, capsys):
+    # the engine the paper's experiment packs on is the default (registry.DEFAULT_SIMULATOR);
+    # two simulated seconds are enough to see which engine ran: the run stops at its budget
+    argv = ["run", str(TREE), "--object", OBJECT, "--box", BOX, "--out", str(tmp_path), "--quiet", "--max-sim-time", "2"]
+    assert main(argv) == 1
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert report["backend"] == "mujoco" and "budget" in report["reason"]
+    assert report["versions"]["mujoco"]

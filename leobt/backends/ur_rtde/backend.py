@@ -7,8 +7,9 @@ protective or emergency stop, a lost connection, or Ctrl-C stops every arm (serv
 stopL, decelerating) and sets the fault, so every command then fails with its reason.
 
 Dry run (``dry_run=True``): no robot is contacted; the command stream is printed, one line
-per command, and played on a twin backend built from the same scenario (default pybullet),
-or, given recorded ``frames``, on kinematic arms with the camera playing the frames back.
+per command, and played on a twin backend built from the same scenario (by default the
+simulator a run takes, ``DEFAULT_SIMULATOR``), or, given recorded ``frames``, on kinematic arms
+with the camera playing the frames back.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ import numpy as np
 
 from leobt.arms import Arm
 from leobt.backends.base import Capability, CommandState, CommandStatus, Fault
-from leobt.backends.registry import BackendError, create_backend
+from leobt.backends.registry import DEFAULT_SIMULATOR, BackendError, create_backend
 from leobt.backends.ur_rtde.arm_driver import ArmDriver, ConnectionLost
 from leobt.backends.ur_rtde.calibration import CellConfig, cell_from_scenario, load_calibration
 from leobt.backends.ur_rtde.cameras import FrameRecorder, RealSenseCamera, RecordedFramesCamera
@@ -51,7 +52,7 @@ class URRTDEBackend:
         calibration: str | Path | None = None,
         dry_run: bool = False,
         frames: str | Path | None = None,
-        twin: str = "pybullet",
+        twin: str = DEFAULT_SIMULATOR,
         twin_options: dict[str, Any] | None = None,
         echo: TextIO | None = None,
         record_frames: str | Path | None = None,

@@ -122,11 +122,15 @@ def test_pack_tree_dry_run_on_recorded_frames_streams_a_plausible_cycle(scenario
     assert closes, "a packing cycle grasps the rod"
 
 
-def test_dry_run_on_the_pybullet_twin_closes_the_loop_through_its_arms(scenario):
-    pytest.importorskip("leobt.backends.pybullet.backend")
+@pytest.mark.parametrize("twin", [None, "pybullet"])
+def test_dry_run_on_a_simulated_twin_closes_the_loop_through_its_arms(scenario, twin):
+    engine = twin or "mujoco"  # without --twin, the simulator a run takes (registry.DEFAULT_SIMULATOR)
+    pytest.importorskip(f"leobt.backends.{engine}.backend")
     out = io.StringIO()
-    backend = create_backend("ur_rtde", scenario, dry_run=True, twin="pybullet", echo=out, connect=no_robot)
+    options = {} if twin is None else {"twin": twin}
+    backend = create_backend("ur_rtde", scenario, dry_run=True, echo=out, connect=no_robot, **options)
     try:
+        assert type(backend._twin).__module__ == f"leobt.backends.{engine}.backend"
         start = backend.pose(Arm.LEFT).as_array()
         trajectory = point_to_point(start, start + [0.03, 0.0, -0.05, 0.0], backend.motion_limits)
         backend.start_motion(Arm.LEFT, trajectory)
