@@ -27,7 +27,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--backend", default=DEFAULT_SIMULATOR, help=f"mujoco, pybullet or ur_rtde (default {DEFAULT_SIMULATOR})")
     parser.add_argument("--seed", type=int, help="seed of the start jitter and camera noise (default: the scenario's, 0)")
     parser.add_argument("--arms", choices=("floating", "ur3"), help="floating grippers (default) or UR3 arms")
-    parser.add_argument("--model", choices=("rod", "softbody"), help="the object's model in the simulator (default rod)")
+    parser.add_argument("--model", choices=("rod", "softbody"),
+                        help="the object's model in the simulator (default rod; softbody, Bullet's FEM body, on pybullet only)")
     parser.add_argument("--out", type=Path, help="output folder (default runs/OBJECT_BOX_seedN)")
     parser.add_argument("--gui", action="store_true", help="open the simulator's window")
     parser.add_argument("--record", action="store_true", help="also write an animation of the run (run.gif)")

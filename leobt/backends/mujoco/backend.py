@@ -27,7 +27,7 @@ import numpy as np
 
 from leobt.arms import Arm
 from leobt.backends.base import Capability, CommandState, CommandStatus, Fault
-from leobt.backends.mujoco.camera import DepthCamera
+from leobt.backends.mujoco.camera import DepthCamera, check_offscreen_rendering
 from leobt.backends.mujoco.chain import Chain
 from leobt.backends.mujoco.gripper import FINGER_THICKNESS_M, HORIZONTAL_DRIVE, LINEAR_DRIVE, PALM_OVERHANG_M, YAW_DRIVE, GripperGeometry
 from leobt.backends.mujoco.mjcf import (
@@ -150,6 +150,7 @@ class MuJoCoBackend:
             self._place_tool(arm)
         mujoco.mj_forward(self.model, self.data)
         self._fault: Fault | None = None
+        check_offscreen_rendering()
         self._camera = DepthCamera(
             self.model, scenario.camera, np.random.default_rng(scenario.seed), rgb=self.options.rgb
         )

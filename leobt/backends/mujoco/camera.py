@@ -8,13 +8,43 @@ OpenCV's v.
 
 from __future__ import annotations
 
+import functools
+import os
+import warnings
+
 import mujoco
 import numpy as np
 
 from leobt.backends.mujoco.mjcf import CAMERA_NAME
+from leobt.backends.registry import BackendError
 from leobt.backends.sim.depth_noise import NO_RETURN, noisy_depth
 from leobt.perception.frame import DepthFrame
 from leobt.scenario import CameraSpec
+
+
+OFFSCREEN_HINT = (
+    "install EGL (Debian/Ubuntu: apt-get install libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri), "
+    "or set MUJOCO_GL=osmesa with libosmesa6, or run on --backend pybullet"
+)
+
+
+@functools.cache
+def check_offscreen_rendering() -> None:
+    """Render an empty scene once per process, so that a machine that cannot render offscreen
+    is told so, with the fix, before anything moves, not by a traceback at the first look."""
+    model = mujoco.MjModel.from_xml_string("<mujoco><worldbody/></mujoco>")
+    try:
+        with warnings.catch_warnings():  # glfw warns of a missing display before it fails
+            warnings.simplefilter("ignore")
+            renderer = mujoco.Renderer(model, 8, 8)
+            renderer.render()
+            renderer.close()
+    except Exception as error:  # the GL stack's own: mujoco.FatalError, PyOpenGL's errors, a missing library
+        platform = os.environ.get("MUJOCO_GL", "the default")
+        raise BackendError(
+            f"MuJoCo cannot render its depth camera offscreen with MUJOCO_GL={platform} "
+            f"({type(error).__name__}: {error}); {OFFSCREEN_HINT}"
+        ) from None
 
 
 class DepthCamera:

@@ -12,9 +12,9 @@ import pytest
 from leobt.backends.base import Backend, Capability
 from leobt.backends.mujoco.backend import MuJoCoBackend
 from leobt.backends.mujoco.cantilever import cantilever
-from leobt.backends.mujoco.camera import DepthCamera
+from leobt.backends.mujoco.camera import DepthCamera, check_offscreen_rendering
 from leobt.backends.mujoco.mjcf import rod_body
-from leobt.backends.registry import backend_capabilities, create_backend
+from leobt.backends.registry import BackendError, backend_capabilities, create_backend
 from leobt.backends.sim.elastica import elastica_droop_m
 from leobt.catalog import MATERIALS, parse_box, parse_object
 from leobt.perception.pipeline import perceive
@@ -30,6 +30,19 @@ def test_the_registry_builds_it_and_it_satisfies_the_protocol(backend):
     assert other.name == "mujoco" and other.time() == 0.0
     other.close()
     other.close()
+
+
+def test_a_machine_that_cannot_render_offscreen_is_told_the_fix_before_anything_moves(monkeypatch):
+    def no_gl(*args, **kwargs):  # what MuJoCo raises where no OpenGL platform loads (MUJOCO_GL=glx, no display)
+        raise mujoco.FatalError("an OpenGL platform library has not been loaded into this process")
+
+    monkeypatch.setattr(mujoco, "Renderer", no_gl)
+    check_offscreen_rendering.cache_clear()
+    try:
+        with pytest.raises(BackendError, match=r"cannot render .* apt-get install libegl1 .* --backend pybullet"):
+            MuJoCoBackend(short_scenario())
+    finally:
+        check_offscreen_rendering.cache_clear()
 
 
 def test_the_chain_weighs_rho_a_l_and_its_springs_are_ei_over_l(backend):
