@@ -97,7 +97,8 @@ class Outcome:
         verdict = "packed" if r["success"] else "FAILED"
         e = "—" if r["e_final_mm"] is None else f"{r['e_final_mm']:.1f}"
         text = (
-            f"{verdict}: {r['object']} in {r['box']} after {r['cycles']} cycles, e {e} mm (e* {r['e_star_mm']:.1f}), "
+            f"{verdict}: {r['object']} in {r['box']} on {r['backend']} after {r['cycles']} "
+            f"cycle{'' if r['cycles'] == 1 else 's'}, e {e} mm (e* {r['e_star_mm']:.1f}), "
             f"{r['sim_time_s']:.1f} s simulated in {r['wall_time_s']:.1f} s"
         )
         return text if r["success"] else f"{text}: {r['reason']}"

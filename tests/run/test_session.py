@@ -71,7 +71,7 @@ def test_a_run_writes_its_report_plots_and_trace(scenario, tmp_path, scripted_re
     assert trace.events[-1].node == "pack" and trace.events[-1].status == "SUCCESS"
     ticks = [e.tick for e in trace.events]
     assert ticks == sorted(ticks) and ticks[-1] == report["ticks"]
-    assert "packed: PEF-972-38" in capsys.readouterr().err
+    assert f"packed: PEF-972-38 in 270x207x80 on scripted after {report['cycles']} cycles" in capsys.readouterr().err
 
 
 def test_replay_draws_the_tree_at_a_tick(scenario, tmp_path, scripted_registered, capsys):
