@@ -20,6 +20,7 @@ COMMANDS: dict[str, str] = {
     "run": "leobt.cli.run",
     "replay": "leobt.cli.replay",
     "bench": "leobt.cli.bench",
+    "compare": "leobt.cli.compare",
     "perceive": "leobt.cli.perceive",
     "validate": "leobt.cli.validate",
     "nodes": "leobt.cli.nodes",
