@@ -34,8 +34,7 @@ BUILTIN_EXTRAS: dict[str, str] = {"ur_rtde": "robot"}
 
 DEFAULT_SIMULATOR = "mujoco"
 """The engine a run, a bench and a dry run's twin take without ``--backend``: the one the
-paper's experiment packs on (docs/bench/mujoco.md: 229 of 250 runs, PEF-972 in 270x207x80 on
-10 of 10 seeds; PyBullet packs 29 of 50 and not PEF-972, docs/bench/pybullet.md)."""
+paper's experiment packs on (docs/bench/mujoco.md; PyBullet's figures: docs/bench/pybullet.md)."""
 
 
 class BackendError(LeobtError):
