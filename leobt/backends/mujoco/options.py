@@ -40,6 +40,9 @@ class MuJoCoOptions(ControlStepping):
     which touch at points and roll over one another. A PEF-972 laid on its Spiral in
     270x207x80 springs out of the box within 0.5 s as capsules and rests for 10-15 s as boxes
     (``bench/fidelity.py``, "packed Spiral at rest"; docs/mujoco.md, round 12).
+    ``segments`` stays at 20 although 30 lie closer to the tight 270x207x80 Spiral: with 30 the
+    700-900 mm rods the paper did not use pack on 119 of 135 runs against 112, but PEF-972 in
+    270x207x80, the paper's experiment, on 0 of 10 seeds (docs/mujoco.md, round 27).
     ``finger_contact: round`` lets the fingers meet a box-contact rod's capsules instead of its
     boxes: a finger beside a packed turn then slides off its round top where it stands on a
     box's flat one (PEF-972 in 314x232x80 packs on 10 of 10 seeds, 5 with ``box``, but the
