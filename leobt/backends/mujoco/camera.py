@@ -15,6 +15,7 @@ import warnings
 import mujoco
 import numpy as np
 
+from leobt.backends.mujoco import MUJOCO_IMPORTED_FIRST
 from leobt.backends.mujoco.mjcf import CAMERA_NAME
 from leobt.backends.registry import BackendError
 from leobt.backends.sim.depth_noise import NO_RETURN, noisy_depth
@@ -40,11 +41,20 @@ def check_offscreen_rendering() -> None:
             renderer.render()
             renderer.close()
     except Exception as error:  # the GL stack's own: mujoco.FatalError, PyOpenGL's errors, a missing library
-        platform = os.environ.get("MUJOCO_GL", "the default")
-        raise BackendError(
-            f"MuJoCo cannot render its depth camera offscreen with MUJOCO_GL={platform} "
-            f"({type(error).__name__}: {error}); {OFFSCREEN_HINT}"
-        ) from None
+        raise BackendError(offscreen_failure(error)) from None
+
+
+def offscreen_failure(error: Exception) -> str:
+    """What a failed offscreen render says: the platform, MuJoCo's error and the fix, which
+    is the import order when mujoco was imported before leobt could choose EGL for it."""
+    platform = f"MUJOCO_GL={os.environ['MUJOCO_GL']}" if "MUJOCO_GL" in os.environ else "MUJOCO_GL unset"
+    what = f"MuJoCo cannot render its depth camera offscreen with {platform} ({type(error).__name__}: {error})"
+    if MUJOCO_IMPORTED_FIRST:
+        return (
+            f"{what}; mujoco was imported before leobt, so it chose its default platform (glfw, which needs "
+            f"a display) then: set MUJOCO_GL=egl before importing mujoco, or import leobt's backend first"
+        )
+    return f"{what}; {OFFSCREEN_HINT}"
 
 
 class DepthCamera:

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 
 import mujoco
@@ -43,6 +46,23 @@ def test_a_machine_that_cannot_render_offscreen_is_told_the_fix_before_anything_
             MuJoCoBackend(short_scenario())
     finally:
         check_offscreen_rendering.cache_clear()
+
+
+def test_a_program_that_imported_mujoco_first_is_told_the_import_order_is_why_it_cannot_render():
+    # MuJoCo fixes its GL platform at import: imported before leobt with MUJOCO_GL unset and no
+    # display, it has glfw, and setting MUJOCO_GL afterwards would only make the error lie.
+    program = (
+        "import os, mujoco\n"
+        "from leobt.backends.mujoco.camera import check_offscreen_rendering\n"
+        "assert 'MUJOCO_GL' not in os.environ\n"
+        "check_offscreen_rendering()\n"
+    )
+    environment = {name: value for name, value in os.environ.items() if name not in ("MUJOCO_GL", "DISPLAY", "WAYLAND_DISPLAY")}
+    run = subprocess.run([sys.executable, "-c", program], env=environment, capture_output=True, text=True, timeout=120)
+    assert run.returncode != 0
+    last_line = run.stderr.strip().splitlines()[-1]
+    assert last_line.startswith("leobt.backends.registry.BackendError: MuJoCo cannot render")
+    assert "MUJOCO_GL unset" in last_line and "set MUJOCO_GL=egl before importing mujoco" in last_line
 
 
 def test_the_chain_weighs_rho_a_l_and_its_springs_are_ei_over_l(backend):
