@@ -88,7 +88,11 @@ def test_a_round_rod_collides_as_boxes_and_is_seen_as_capsules(backend):
     boxes = [model.geom(f"rod_geom_{k}") for k in range(n)]
     capsules = [model.geom(f"rod_round_{k}") for k in range(n)]
     assert all(g.type == mujoco.mjtGeom.mjGEOM_BOX and g.group == 3 for g in boxes)  # group 3: not rendered
-    assert all(g.type == mujoco.mjtGeom.mjGEOM_CAPSULE and g.group == 0 for g in capsules)
+    # a segment next to an end shorter than the radius is a ball there: no cap reaches past the end
+    seen = [mujoco.mjtGeom.mjGEOM_CAPSULE if np.ptp(backend.rod.capsule_axis(k)) > 1e-6 else mujoco.mjtGeom.mjGEOM_SPHERE
+            for k in range(n)]
+    assert [g.type for g in capsules] == seen and all(g.group == 0 for g in capsules)
+    assert seen.count(mujoco.mjtGeom.mjGEOM_CAPSULE) >= n - 2
     for other in ("rod_geom_9", "-y_wall", "table", "left_palm", "left_finger_-y"):
         assert _collide(model, "rod_geom_3", other) and not _collide(model, "rod_round_3", other)
 
