@@ -5,9 +5,7 @@ doc: >
   centre line: a stiff rod's placed part slid from under the Approach alone, PEF-600 on
   MuJoCo); in the last cycle both hold still for three relaxation times of a foam that relaxes
   (its last turn, let go at once, sprang out of the box: PEF-972 in 270x207x80); then r opens
-  and leaves to z(t0), in the last cycle first sliding its open jaws 60 mm along the template
-  off the end it laid (off_end_m: rising in place, the finger the end springs against dragged
-  it up, MuJoCo with 30 segments). p^F ahead of p^L is first moved with r's jaws
+  and leaves to z(t0). p^F ahead of p^L is first moved with r's jaws
   to where they really hold the object (fix_at_held).
 root:
   sequence:
@@ -22,4 +20,4 @@ root:
           children:  # the last cycle: a relaxing foam is held until it takes its set (hold.py)
             - inverter: {child: places_object_end}
             - hold_for_set: {time_constants: 3}
-      - movement: {arm: active, gripper: open, primitive: leave, off_end_m: 0.06}
+      - movement: {arm: active, gripper: open, primitive: leave}

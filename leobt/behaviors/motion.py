@@ -14,8 +14,7 @@ backend reports it complete. The commanded poses u:
 - Approach: to z* of a reference (the object's centre line), at the current x, y, θ
   (optionally deeper where the object is in the air, so the jaws enclose it);
 - Fix: to the object's surface z* + Δf, pressing it: u = [x, y, z* + Δf, θ];
-- Leave: back to the initial height: u = [x, y, z(t0), θ] (optionally only from below the rim;
-  optionally, off the object's end it has just laid, first along the template);
+- Leave: back to the initial height: u = [x, y, z(t0), θ] (optionally only from below the rim);
 - Reset: back to the initial pose x(t0): up first, across, then down.
 
 Empty jaws are symmetric under a half turn: Hover without the object turns them modulo π,
@@ -41,8 +40,7 @@ from leobt.behaviors.base import InputError
 from leobt.behaviors.command import ROLE_KEYS, ArmCommand
 from leobt.geometry.pose import Pose4
 from leobt.motion.angles import empty_jaw_yaw, nearest_equivalent, spread_turn
-from leobt.geometry.frames import frame_yaw, template_frames
-from leobt.motion.follow import hover_follow, reset_waypoints, slide_then_rise, vertical_move
+from leobt.motion.follow import hover_follow, reset_waypoints, vertical_move
 from leobt.motion.planning import through_waypoints
 from leobt.motion.trajectory import Trajectory
 
@@ -199,38 +197,20 @@ class Leave(EndEffectorMotion):
     """a4 Leave: up to the initial height z(t0) at the current x, y, θ; with ``rise:
     below_rim`` only from below the box's rim: a grasp on a tail already in the air above the
     rim stays where it is, since lifting a stiff rod propped on the rim levers its packed part
-    out of the box.
-
-    With ``off_end_m``, the arm that has just laid the object's end (the end cycle's p^L, the
-    jaws open) first moves that far along the template's tangent at p^L, past the end, and
-    rises there: rising in place, the finger the springing end presses against, wedged
-    between it and the outer turn, drags the end up by friction (MuJoCo, 30 segments,
-    PEF-972 in 270x207x80: the end 25 → 78 mm up within 0.5 s, then off its place)."""
+    out of the box."""
 
     PRIMITIVE = "leave"
-    KEYS: ClassVar[Mapping[str, Access]] = {**ROLE_KEYS, "/refs": Access.READ, "/model": Access.READ}
+    KEYS: ClassVar[Mapping[str, Access]] = ROLE_KEYS
 
-    def __init__(
-        self, *, name: str, arm: str, rise: str = "always", off_end_m: float = 0.0,
-        remap: Mapping[str, str] | None = None,
-    ) -> None:
+    def __init__(self, *, name: str, arm: str, rise: str = "always", remap: Mapping[str, str] | None = None) -> None:
         super().__init__(name=name, arm=arm, remap=remap)
         self.rise = rise
-        self.off_end_m = off_end_m
 
     def plan(self, arm: Arm, current: Pose4) -> Trajectory:
         z = self.backend.home_pose(arm).z
         if self.rise == "below_rim" and current.z > self.backend.box.height_m:
             z = current.z
-        refs = self.read_optional("/refs") if self.off_end_m > 0 else None
-        if refs is None or not refs.is_end or refs.active is not arm:
-            return vertical_move(current.as_array(), z, self.backend.motion_limits)
-        frames = template_frames(self.read("/model").template.points)
-        heading = frame_yaw(frames[min(refs.k, len(frames) - 1)])
-        return slide_then_rise(
-            current.as_array(), np.array([np.cos(heading), np.sin(heading)]), self.off_end_m, z,
-            self.backend.box, self.backend.gripper_size_m[0], self.backend.motion_limits,
-        )
+        return vertical_move(current.as_array(), z, self.backend.motion_limits)
 
 
 class Reset(EndEffectorMotion):

@@ -150,33 +150,6 @@ def vertical_move(
     return point_to_point(start, goal, limits, workspace)
 
 
-def slide_then_rise(
-    pose: np.ndarray,
-    direction_xy: np.ndarray,
-    distance_m: float,
-    z: float,
-    box: Box,
-    wall_margin_m: float,
-    limits: MotionLimits | None = None,
-) -> Trajectory:
-    """Leave off an object's end: ``distance_m`` along ``direction_xy`` at the current height,
-    shortened so the tool point comes no nearer than ``wall_margin_m`` to a wall's inner face
-    (nor nearer than it already is), at rest there, then straight up to ``z``."""
-    start = np.asarray(pose, dtype=float).reshape(-1)
-    direction = np.asarray(direction_xy, dtype=float) / np.linalg.norm(direction_xy)
-    limit = np.maximum(np.abs(start[:2]), np.array([box.length_m / 2, box.width_m / 2]) - wall_margin_m)
-    room = distance_m
-    for axis in range(2):
-        if abs(direction[axis]) > 1e-12:
-            towards = math.copysign(limit[axis], direction[axis])
-            room = min(room, max((towards - start[axis]) / direction[axis], 0.0))
-    aside = start.copy()
-    aside[:2] += room * direction
-    up = aside.copy()
-    up[2] = z
-    return through_waypoints(_distinct(np.array([start, aside, up])), limits, stop_at_waypoints=True)
-
-
 def reset_waypoints(
     current: np.ndarray,
     initial: np.ndarray,

@@ -39,11 +39,6 @@ RISE = Param(
     "in the air stays put; lifting it would lever a stiff rod's packed part out)", "always",
     choices=("always", "below_rim"),
 )
-OFF_END = Param(
-    "off_end_m", "number", "Leave: in the cycle that lays the object's end, the arm that laid it first moves its open "
-    "jaws this far along the template's tangent at p^L, past the end, then rises (0: straight up); rising in place, "
-    "the finger the springing end presses on drags it up", 0.0, minimum=0.0, maximum=0.2, unit="m",
-)
 DEPTH = Param(
     "depth_m", "number", "Approach: how much below z* to go where the object is in the air (never below a centre "
     "line on the floor, d_O/2, or near a wall on the rim): the jaws enclose a tail whose z* reads high", 0.0,
@@ -197,7 +192,7 @@ register(NodeType(
 ))
 register(NodeType(
     "leave", "action", "Leave: back up to the initial height z(t0) at the current x, y (optionally only from below the rim).",
-    (ARM, RISE, OFF_END), _leaf(Leave), keys=tuple(Leave.KEYS), needs=MOTION,
+    (ARM, RISE), _leaf(Leave), keys=tuple(Leave.KEYS), needs=MOTION,
 ))
 register(NodeType(
     "reset", "action", "Reset: back to the initial pose x(t0) (up, across, down), out of the camera's view; empty jaws turn back to the home θ, unwinding the carries' turns.",
@@ -234,7 +229,6 @@ def _build_movement(spec: NodeSpec, children: list[Behaviour]) -> Behaviour:
         options["route"] = params["route"]
     if primitive == "leave":
         options["rise"] = params["rise"]
-        options["off_end_m"] = params["off_end_m"]
     if primitive == "fix":
         options["delta_f_m"] = params["delta_f_m"]
     if primitive == "approach":
@@ -259,7 +253,6 @@ register(NodeType(
         DELTA_F,
         DEPTH,
         RISE,
-        OFF_END,
         ROUTE,
     ),
     _build_movement,

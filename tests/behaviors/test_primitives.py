@@ -7,7 +7,6 @@ SUCCESS (the paper's transition function T); a preempted motion halts its arm.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -18,7 +17,6 @@ from ticking import run_ticks, run_until_done, tree_from_yaml
 
 from leobt.arms import Arm
 from leobt.catalog import parse_box, parse_object
-from leobt.geometry.frames import frame_yaw, template_frames
 from leobt.geometry.pose import Pose4
 from leobt.geometry.reference_points import reference_points
 from leobt.geometry.template import spiral_template
@@ -124,34 +122,6 @@ def test_leave_below_rim_lifts_only_a_grasp_below_the_rim(scenario, tmp_path, ab
     end = backend.pose(Arm.LEFT)
     assert (end.x, end.y, end.theta) == pytest.approx((start.x, start.y, start.theta))
     assert end.z == pytest.approx(home.z if above_rim_m < 0 else start.z)
-
-
-@pytest.mark.parametrize(("is_end", "start_x", "end_x"), [
-    (True, -0.033, None),  # PEF-972's end cycle, p*_145: the whole 60 mm on, past the end
-    (True, 0.060, 0.135 - 0.047),  # stopped short of the +x wall by the gripper's radius
-    (False, -0.033, -0.033),  # a cycle that leaves a tail beyond the jaws: straight up
-])
-def test_leave_off_the_end_slides_along_the_template_past_it_before_rising(
-    scenario, tmp_path, planned, is_end, start_x, end_x
-):
-    """off_end_m: the arm that laid the end moves its open jaws along the template's tangent at
-    p^L (p*_145: the inner turn's last straight, towards +x), no nearer a wall than its
-    gripper's radius, at the floor, and rises only there; in any other cycle it rises in place."""
-    Blackboard.set("/refs", replace(planned, k=145, is_end=is_end))
-    heading = frame_yaw(template_frames(spiral_template(scenario.box, scenario.leo).points)[145])
-    end_x = start_x + 0.06 * math.cos(heading) if end_x is None else end_x
-    backend = ScriptedBackend(scenario)
-    start = Pose4(start_x, 0.046, 0.019, 0.0)
-    backend.poses[Arm.LEFT] = start
-    text = "root:\n  movement: {arm: active, gripper: open, primitive: leave, off_end_m: 0.06}\n"
-    assert run_until_done(tree_from_yaml(text, tmp_path, backend), backend)[-1]["leave"] == S
-    end = backend.pose(Arm.LEFT)
-    assert end.x == pytest.approx(end_x, abs=1e-9)
-    assert end.y - start.y == pytest.approx((end_x - start_x) * math.tan(heading), abs=1e-9)
-    assert (end.theta, end.z) == pytest.approx((start.theta, backend.home_pose(Arm.LEFT).z))
-    path = backend.commands[Arm.LEFT].trajectory.samples(100.0).position
-    sliding = path[:, 0] < end.x - 1e-6
-    assert np.all(path[sliding, 2] == pytest.approx(start.z, abs=1e-9))  # along the floor, then up
 
 
 @pytest.fixture

@@ -40,10 +40,11 @@ class MuJoCoOptions(ControlStepping):
     which touch at points and roll over one another. A PEF-972 laid on its Spiral in
     270x207x80 springs out of the box within 0.5 s as capsules and rests for 10-15 s as boxes
     (``bench/fidelity.py``, "packed Spiral at rest"; docs/mujoco.md, round 12).
-    ``segments`` is 30, not 20: 20 cannot lie on the tight 270x207x80 Spiral (round 16) and
-    hold the 900 mm rods' tail up (round 26). With 30, PEF-972 in 270x207x80, the paper's
-    experiment, packed on 0 of 10 seeds until the end cycle's Leave slid off the end before
-    rising (release.yaml's ``off_end_m``; docs/mujoco.md, rounds 27-28).
+    ``segments`` stays at 20 although 30 lie closer to the tight 270x207x80 Spiral: with 30 the
+    700-900 mm rods the paper did not use pack on 119 of 135 runs against 112, but PEF-972 in
+    270x207x80, the paper's experiment, on 0 of 10 seeds (docs/mujoco.md, round 27); sliding
+    the end cycle's open jaws off the end before they rise packs it on 10 of 10, but the
+    matrix on 218 of 250 against 229 (PUF-972 in 314x232x80 10 → 3; round 28).
     ``finger_contact: round`` lets the fingers meet a box-contact rod's capsules instead of its
     boxes: a finger beside a packed turn then slides off its round top where it stands on a
     box's flat one (PEF-972 in 314x232x80 packs on 10 of 10 seeds, 5 with ``box``, but the
@@ -54,7 +55,7 @@ class MuJoCoOptions(ControlStepping):
     dt: float = 1.0 / 300
     control_hz: float = 30.0
     integrator: str = "discrete"
-    segments: int = 30
+    segments: int = 20
     damping_time_s: float = 0.05
     linear_damping: float = 10.0
     contact_solref: tuple[float, float] = (0.004, 1.0)
