@@ -232,11 +232,14 @@ def _gripper(
     centre_z = (geometry.reach_above_m - geometry.reach_below_m) / 2
     colour = "0.2 0.3 0.8 1" if arm is Arm.LEFT else "0.8 0.2 0.2 1"
     finger_type, finger_affinity = (FINGER_TYPE, FINGER_AFFINITY) if round_fingers else (OBSTACLE_TYPE, OBSTACLE_AFFINITY)
+    # priority 1: a finger's contacts take its own friction, not the larger of the two geoms'
+    finger_contact = {**contact, "friction": _f(options.finger_friction, 0.005, 0.0001), "priority": "1"}
     for side in (-1, 1):
         y = side * (geometry.opening_m + geometry.finger_thickness_m) / 2
         _sub(body, "geom", name=finger_geom(arm, side), type_="box",
              size=_f(geometry.finger_length_m / 2, geometry.finger_thickness_m / 2, half_height),
-             pos=_f(0, y, centre_z), contype=str(finger_type), conaffinity=str(finger_affinity), rgba=colour, **contact)
+             pos=_f(0, y, centre_z), contype=str(finger_type), conaffinity=str(finger_affinity), rgba=colour,
+             **finger_contact)
     palm_half_width = geometry.opening_m / 2 + geometry.finger_thickness_m
     _sub(body, "geom", name=f"{arm.value}_palm", type_="box",
          size=_f(geometry.finger_length_m / 2 + PALM_OVERHANG_M, palm_half_width, geometry.palm_height_m / 2),

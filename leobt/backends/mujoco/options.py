@@ -40,11 +40,13 @@ class MuJoCoOptions(ControlStepping):
     which touch at points and roll over one another. A PEF-972 laid on its Spiral in
     270x207x80 springs out of the box within 0.5 s as capsules and rests for 10-15 s as boxes
     (``bench/fidelity.py``, "packed Spiral at rest"; docs/mujoco.md, round 12).
-    ``segments`` stays at 20 although 30 lie closer to the tight 270x207x80 Spiral: with 30 the
-    700-900 mm rods the paper did not use pack on 119 of 135 runs against 112, but PEF-972 in
-    270x207x80, the paper's experiment, on 0 of 10 seeds (docs/mujoco.md, round 27); sliding
-    the end cycle's open jaws off the end before they rise packs it on 10 of 10, but the
-    matrix on 218 of 250 against 229 (PUF-972 in 314x232x80 10 → 3; round 28).
+    ``segments`` is 30: 20 cannot lie on the tight 270x207x80 Spiral (docs/mujoco.md, round
+    16). ``finger_friction`` is the fingers' μ against everything they touch (their geoms take
+    priority over the other geom's ``friction``); the paper gives none. Plastics slide on steel
+    at μ ≈ 0.3 and polyethylene on polished steel at 0.15-0.2 (public datasheet figures); 0.4
+    is assumed for a finger on a foam's skin. At 0.8, every contact's μ, the finger that the
+    released end springs against drags it up as the jaws leave (30 segments: PEF-972 in
+    270x207x80 on 0 of 10 seeds, round 28); the grasp itself is a weld, not friction.
     ``finger_contact: round`` lets the fingers meet a box-contact rod's capsules instead of its
     boxes: a finger beside a packed turn then slides off its round top where it stands on a
     box's flat one (PEF-972 in 314x232x80 packs on 10 of 10 seeds, 5 with ``box``, but the
@@ -55,12 +57,13 @@ class MuJoCoOptions(ControlStepping):
     dt: float = 1.0 / 300
     control_hz: float = 30.0
     integrator: str = "discrete"
-    segments: int = 20
+    segments: int = 30
     damping_time_s: float = 0.05
     linear_damping: float = 10.0
     contact_solref: tuple[float, float] = (0.004, 1.0)
     contact_solimp: tuple[float, float, float] = (0.99, 0.999, 0.001)
     friction: float = 0.8
+    finger_friction: float = 0.4
     weld_solref: tuple[float, float] = (0.001, 1.0)
     grasp_friction_torque_nm: float = 0.03
     gripper_stroke_s: float = 0.25
@@ -70,7 +73,7 @@ class MuJoCoOptions(ControlStepping):
     finger_contact: str = "box"
 
     def __post_init__(self) -> None:
-        for name in ("dt", "control_hz", "damping_time_s", "friction", "gripper_stroke_s"):
+        for name in ("dt", "control_hz", "damping_time_s", "friction", "finger_friction", "gripper_stroke_s"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise MuJoCoOptionError(f"mujoco option {name!r} must be positive, got {value!r}")

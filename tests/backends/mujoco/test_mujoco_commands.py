@@ -130,6 +130,25 @@ def test_a_press_stops_on_the_rod_below_its_setpoint_and_the_setpoint_is_the_las
     assert backend.pose(Arm.LEFT).position[:2] == pytest.approx(goal[:2], abs=5e-4)
 
 
+def test_the_fingers_touch_the_rod_with_their_own_friction_and_all_else_with_the_contacts(backend):
+    """finger_friction: a press's finger-rod contacts take the fingers' μ (their geoms' priority),
+    the rod's contacts with the table keep ``friction``."""
+    press(backend, Arm.LEFT, 0.5)
+    model, data = backend.model, backend.data
+    fingers = {model.geom(f"left_finger_{side}").id for side in ("-y", "+y")}
+    rod = {model.geom(f"rod_geom_{k}").id for k in range(backend.rod.segments)}
+    mu = {"finger": set(), "table": set()}
+    for contact in data.contact[: data.ncon]:
+        pair = {int(contact.geom1), int(contact.geom2)}
+        if pair & rod and pair & fingers:
+            mu["finger"].add(round(float(contact.friction[0]), 6))
+        elif pair & rod and model.geom("table").id in pair:
+            mu["table"].add(round(float(contact.friction[0]), 6))
+    options = backend.options
+    assert mu == {"finger": {options.finger_friction}, "table": {options.friction}}
+    assert options.finger_friction != options.friction
+
+
 def test_sideways_the_drive_holds_like_a_position_controlled_arm_and_gives_way_down():
     """40 N on the gripper for 0.5 s: sideways it yields ~2.5 mm (16 kN/m, a UR arm under
     position control), downwards ~10 mm (4 kN/m: Fix presses with a force, not a position)."""

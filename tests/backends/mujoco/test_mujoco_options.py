@@ -12,8 +12,8 @@ from leobt.backends.mujoco.options import MuJoCoOptionError, MuJoCoOptions, opti
 def test_defaults_and_overrides():
     assert options_from_mapping(None) == MuJoCoOptions()
     assert MuJoCoOptions().rod_contact == "box"
-    options = options_from_mapping({"rod_contact": "round", "segments": 30}, dt=0.002)
-    assert (options.rod_contact, options.segments, options.dt) == ("round", 30, 0.002)
+    options = options_from_mapping({"rod_contact": "round", "segments": 40, "finger_friction": 0.8}, dt=0.002)
+    assert (options.rod_contact, options.segments, options.finger_friction, options.dt) == ("round", 40, 0.8, 0.002)
 
 
 @pytest.mark.parametrize(
@@ -24,6 +24,7 @@ def test_defaults_and_overrides():
         ({"rod_contakt": "box"}, "unknown mujoco option 'rod_contakt' (did you mean 'rod_contact'?)"),
         ({"integrator": "verlet"}, "accepted: discrete"),
         ({"dt": -0.001}, "'dt' must be positive"),
+        ({"finger_friction": 0}, "'finger_friction' must be positive"),
         ({"contact_solref": [0.004]}, "must be like"),
     ],
 )
