@@ -161,6 +161,12 @@ def _rod_geom(body: ET.Element, rod: RodDiscretization, k: int, contact: dict[st
         _round_segment(body, rod, k, name=f"rod_geom_{k}", **both)
 
 
+def _friction(sliding: float) -> str:
+    """A geom's friction attribute: the sliding μ, with the torsional and rolling terms every
+    contact shares."""
+    return _f(sliding, 0.005, 0.0001)
+
+
 def fingers_touch_capsules(rod: RodDiscretization, options: MuJoCoOptions) -> bool:
     """Whether the fingers meet a round rod's capsules while all else meets its boxes."""
     return rod.leo.section.shape is not Shape.SQUARE and options.rod_contact == "box" and options.finger_contact == "round"
@@ -233,13 +239,13 @@ def _gripper(
     colour = "0.2 0.3 0.8 1" if arm is Arm.LEFT else "0.8 0.2 0.2 1"
     finger_type, finger_affinity = (FINGER_TYPE, FINGER_AFFINITY) if round_fingers else (OBSTACLE_TYPE, OBSTACLE_AFFINITY)
     # priority 1: a finger's contacts take its own friction, not the larger of the two geoms'
-    finger_contact = {**contact, "friction": _f(options.finger_friction, 0.005, 0.0001), "priority": "1"}
+    finger_surface = {**contact, "friction": _friction(options.finger_friction), "priority": "1"}
     for side in (-1, 1):
         y = side * (geometry.opening_m + geometry.finger_thickness_m) / 2
         _sub(body, "geom", name=finger_geom(arm, side), type_="box",
              size=_f(geometry.finger_length_m / 2, geometry.finger_thickness_m / 2, half_height),
              pos=_f(0, y, centre_z), contype=str(finger_type), conaffinity=str(finger_affinity), rgba=colour,
-             **finger_contact)
+             **finger_surface)
     palm_half_width = geometry.opening_m / 2 + geometry.finger_thickness_m
     _sub(body, "geom", name=f"{arm.value}_palm", type_="box",
          size=_f(geometry.finger_length_m / 2 + PALM_OVERHANG_M, palm_half_width, geometry.palm_height_m / 2),
@@ -270,7 +276,7 @@ def scene_xml(scenario: Scenario, options: MuJoCoOptions, rod: RodDiscretization
     contact = {
         "solref": _f(*options.contact_solref),
         "solimp": _f(*options.contact_solimp),
-        "friction": _f(options.friction, 0.005, 0.0001),
+        "friction": _friction(options.friction),
         "condim": "3",
     }
     obstacle = {"contype": str(OBSTACLE_TYPE), "conaffinity": str(OBSTACLE_AFFINITY), **contact}
