@@ -6,7 +6,8 @@ polar rays from the box centre then run along it (their sections cut it lengthwi
 skeleton crosses it sideways: PEF-972's last look, 43° off), and the geodesic graph finds too
 few slices. A stub is straight over so short a length, so its axis is the line from its root
 (the band of points next to the box) to its tip (the band farthest from the box), and its
-sections are slices across it.
+sections are slices across it. A sliver over the rim, sticking out less than it is wide, has
+no such line: it is sliced across the direction of the rod it belongs to (``sliver_axis``).
 """
 
 from __future__ import annotations
@@ -23,9 +24,43 @@ def outside_distance(points_xy: np.ndarray, box: Box) -> np.ndarray:
     return np.linalg.norm(gap, axis=1)
 
 
-def stub_sections(down: np.ndarray, box: Box, config: PerceptionConfig) -> np.ndarray | None:
+def outward_normal(points_xy: np.ndarray, box: Box) -> np.ndarray | None:
+    """The unit mean direction from the box footprint out to the points (None if all lie inside)."""
+    half = np.array([box.length_m / 2, box.width_m / 2])
+    gap = (np.sign(points_xy) * np.maximum(np.abs(points_xy) - half, 0.0)).mean(axis=0)
+    size = float(np.linalg.norm(gap))
+    return gap / size if size > 0 else None
+
+
+def sliver_axis(points_xy: np.ndarray, distance: np.ndarray, object_xy: np.ndarray, box: Box) -> np.ndarray | None:
+    """The rod's direction at an outside part that sticks out less far than it spreads along
+    the wall it crosses, from the object's points around it (inside the box too); None for
+    a part that is no sliver.
+
+    Such a part is a rod over the rim by less than its width: its root and tip bands differ by
+    a few millimetres of sampling, and the line between them swings by up to 60° (PUF-700 in
+    300x220x80 on MuJoCo: an end 11 mm over the +x rim, 27 mm wide, its axis 58° off and the
+    grasp across its flank, closed on nothing three times). The rod it belongs to shows its
+    direction: the principal axis of the object's points within twice the sliver's spread,
+    along the wall for a rod lying along the rim, across it for an end pushed over it, and
+    pointing from the rest of them to the sliver, towards the free end."""
+    normal = outward_normal(points_xy, box)
+    if normal is None:
+        return None
+    spread = float(np.ptp(points_xy @ np.array([-normal[1], normal[0]])))
+    if not float(np.ptp(distance)) < spread:
+        return None
+    centre = points_xy.mean(axis=0)
+    near = object_xy[np.linalg.norm(object_xy - centre, axis=1) <= 2 * spread]
+    _, vectors = np.linalg.eigh(np.cov(near.T))
+    axis = vectors[:, -1]
+    return axis if axis @ (centre - near.mean(axis=0)) >= 0 else -axis  # away from the rest: to the free end
+
+
+def stub_sections(down: np.ndarray, box: Box, config: PerceptionConfig, object_xy: np.ndarray) -> np.ndarray | None:
     """Section index of each downsampled outside point along the stub's axis, root first;
-    None when the outside part is no stub (it reaches farther than ``stub_max_m`` from its root)."""
+    None when the outside part is no stub (it reaches farther than ``stub_max_m`` from its
+    root). ``object_xy`` is the whole object's downsampled top view, a sliver's axis is taken from."""
     xy = down[:, :2]
     distance = outside_distance(xy, box)
     band = max(2 * config.voxel_m, 0.2 * float(distance.max() - distance.min()))
@@ -36,6 +71,10 @@ def stub_sections(down: np.ndarray, box: Box, config: PerceptionConfig) -> np.nd
     # are the corners of a stub shorter than it is wide, and swung its axis by up to 60°.)
     tip = xy[distance >= distance.max() - band].mean(axis=0)
     axis = tip - root
+    along_rod = sliver_axis(xy, distance, object_xy, box)
+    if along_rod is not None:
+        axis = along_rod
+        root = xy[np.argmin(xy @ axis)]  # its few sections counted from its innermost point
     if not np.linalg.norm(axis) > config.voxel_m:
         return None
     axis /= np.linalg.norm(axis)

@@ -145,6 +145,16 @@ def climb_along_wall(box: Box, width_m: float) -> np.ndarray:
     return np.vstack([floor, climb])
 
 
+def end_over_wall(box: Box, width_m: float, over_m: float = 0.012) -> np.ndarray:
+    """A rod lying along the +y wall that runs into the +x wall and is bent up it, its end
+    ``over_m`` beyond the wall's inner face above the rim (PUF-700 in 300x220x80 on MuJoCo,
+    after a press: the end rises from x = 0 to 103 mm up at x = 155 mm)."""
+    lx, ly = box.length_m / 2, box.width_m / 2
+    x = np.linspace(-0.10, lx + over_m, 120)
+    rise = np.clip((x + 0.04) / (lx + over_m + 0.04), 0, 1) ** 2
+    return np.column_stack([x, np.full(len(x), ly - width_m / 2), width_m / 2 + (box.height_m + 0.01) * rise])
+
+
 def drape_over_rim(path: np.ndarray, box: Box, width_m: float, ramp_m: float = 0.07, wall_m: float = WALL_THICKNESS_M) -> np.ndarray:
     """Give a planar centre line (N, 2|3) the heights of a rod lying on the floor and table and
     passing over the box wall where it leaves the box: it rises to h_B + d/2 over the wall."""

@@ -159,16 +159,21 @@ def sliver_frames(scenario, outward_m: float) -> list:
 
 
 @pytest.mark.parametrize(("outward_m", "status"), [(0.0, "SUCCESS"), (0.005, "FAILURE")])
-def test_a_short_part_outside_is_at_rest_when_its_points_stay_though_its_skeleton_swings(scenario, tmp_path, outward_m, status):
-    """Still, the sliver's skeleton moves more than the 3 mm tolerance between the two frames'
-    noise, while its points' centroid stays within half of it: at rest. Moved 5 mm outward, both
-    move by more: moving."""
+@pytest.mark.parametrize("method", ["auto", "graph"])
+def test_a_short_part_outside_is_at_rest_when_its_points_stay_though_its_skeleton_swings(scenario, tmp_path, outward_m, status, method):
+    """Still, the sliver is at rest: as a stub sliced along the rod (the default) its skeleton
+    stays within the 3 mm tolerance; through the geodesic graph it swings by more between the
+    two frames' noise, while its points' centroid stays within half of it. Moved 5 mm outward,
+    both move by more: moving."""
+    from leobt.perception.config import PerceptionConfig
+
     backend = ScriptedBackend(scenario, frames=sliver_frames(scenario, outward_m))
-    tree = tree_from_yaml("root:\n  object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}\n", tmp_path, backend)
+    tree = tree_from_yaml("root:\n  object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}\n", tmp_path, backend,
+                          perception_config=PerceptionConfig(method=method))
     history = run_ticks(tree, backend, 6)
     assert history[5]["object_at_rest"] == status
     message = tree.root.feedback_message
-    assert ("the short part outside moved" in message) == (status == "SUCCESS"), message
+    assert ("the short part outside moved" in message) == (status == "SUCCESS" and method == "graph"), message
 
 
 def test_the_skeleton_shift_is_the_move_of_the_whole_line_not_of_its_ends():

@@ -10,12 +10,13 @@ from leobt.behaviors.context import RunContext
 from leobt.tree import build_tree, load_tree
 
 
-def tree_from_yaml(text: str, directory: Path, backend, name: str = "test.yaml") -> py_trees.trees.BehaviourTree:
-    """Write ``text`` as a tree file in ``directory``, load, build and set it up on ``backend``."""
+def tree_from_yaml(text: str, directory: Path, backend, name: str = "test.yaml", perception_config=None) -> py_trees.trees.BehaviourTree:
+    """Write ``text`` as a tree file in ``directory``, load, build and set it up on ``backend``
+    (its looks perceive with ``perception_config``, None: the defaults)."""
     path = directory / name
     path.write_text(text, encoding="utf-8")
     tree = build_tree(load_tree(path))
-    tree.setup(context=RunContext(backend=backend, scenario=backend.scenario))
+    tree.setup(context=RunContext(backend=backend, scenario=backend.scenario, perception_config=perception_config))
     return tree
 
 

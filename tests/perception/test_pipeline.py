@@ -6,7 +6,7 @@ from leobt.catalog import parse_object
 from leobt.geometry.correspondence import cumulative_length
 from leobt.perception import DepthFrame, PerceptionConfig, perceive
 from leobt.perception.graph import arc_length_on
-from leobt.perception.synthetic import arc_centreline, climb_along_wall, resample, straight_centreline
+from leobt.perception.synthetic import arc_centreline, climb_along_wall, end_over_wall, resample, straight_centreline
 
 from .conftest import frame_of
 
@@ -142,15 +142,33 @@ def test_a_short_end_left_outside_is_a_straight_stub(box):
     assert np.linalg.norm(result.skeleton[-1, :2] - line[-1, :2]) < 0.012
 
 
-def test_an_end_lying_along_a_rim_is_a_short_skeleton_to_its_free_end(box):
+def test_an_end_lying_along_a_rim_is_a_stub_along_the_rim_to_its_free_end(box):
     """PUF-700's end climbs along the +x wall onto its rim: what the camera sees beyond the wall
-    is a sliver 40-50 mm along the rim and 9 mm out, too few sections for the graph's usual
-    minimum. It is still a skeleton, along the rim, ordered to the object's free end."""
+    is a sliver 40-50 mm along the rim and 9 mm out, too few sections for the graph. It is a
+    stub sliced along the rod around it: along the rim, ordered to the object's free end."""
     line = climb_along_wall(box, parse_object("PUF-700").width_m)
-    for seed in (1, 2):  # frames whose sliver gives the graph 3-5 sections
+    for seed in (1, 2):
         result = perceive(frame_of(line, "PUF-700", seed=seed), box)
         assert result.ok, result.reason
-        assert 3 <= len(result.skeleton) < PerceptionConfig().min_sections + 2
+        assert result.method == "stub"
         chord = result.skeleton[-1, :2] - result.skeleton[0, :2]
         assert chord[1] > 2 * abs(chord[0])  # along the rim, towards +y
         assert np.linalg.norm(result.skeleton[-1, :2] - line[-1, :2]) < 0.015
+
+
+def test_an_end_pushed_over_a_rim_is_a_stub_across_the_wall(box):
+    """PUF-700's end runs into the +x wall and is bent up it, 12 mm over the rim: a sliver
+    about as wide as the rod and less far out, whose root and tip bands alone swung its axis
+    58° and put the grasp on its flank. Sliced along the rod around it, the skeleton runs out
+    across the wall, on the rod's centre line, to the end, and its width is about d_O."""
+    leo = parse_object("PUF-700")
+    line = end_over_wall(box, leo.width_m)
+    for seed in (1, 2):
+        result = perceive(frame_of(line, "PUF-700", seed=seed), box)
+        assert result.ok, result.reason
+        assert result.method == "stub"
+        chord = result.skeleton[-1, :2] - result.skeleton[0, :2]
+        assert chord[0] > 3 * abs(chord[1])  # out across the +x wall
+        assert np.all(np.abs(result.skeleton[:, 1] - line[-1, 1]) < 0.006)
+        assert np.linalg.norm(result.skeleton[-1, :2] - line[-1, :2]) < 0.016  # the tilted end face reaches past its centre
+        assert abs(result.width_m / leo.width_m - 1) < 0.3
