@@ -112,8 +112,9 @@ class ObjectAtRest(Leaf):
 
     When both frames see only a short part outside (a stub, or a skeleton shorter than a stub's
     reach), its skeleton is the noisiest thing perception gives: the axis of a sliver wider than
-    it is long swings from frame to frame (a still PUF-700 end on the rim of 300x220x80 read
-    4-17 mm every 0.5 s on MuJoCo, its true centre line still within 1 mm). Such a part is also
+    it is long, cut by the geodesic graph, swings from frame to frame (a still PUF-700 end on
+    the rim of 300x220x80 read 4-17 mm every 0.5 s on MuJoCo, its true centre line still within
+    1 mm; sliced along the rod around it as a stub, 1.9 mm on two synthetic frames). Such a part is also
     at rest when the centroid of its points moved by at most half the tolerance: 0.1-0.9 mm
     there, 1.1 mm for a PEF-972 stub still creeping up over the −x rim. On synthetic frames of a
     still sliver 10 mm out along a rim the skeleton read 3-7.7 mm between noise seeds and the

@@ -68,11 +68,11 @@ class Perception:
 
 def _skeleton(
     down: np.ndarray, raw: np.ndarray, raw_voxel: np.ndarray, footprint: np.ndarray, camera_xy: np.ndarray,
-    box: Box, config: PerceptionConfig, object_xy: np.ndarray,
+    box: Box, config: PerceptionConfig, object_points: np.ndarray,
 ) -> tuple[Skeleton | None, str]:
-    """(Skeleton or None, why polar does not fit) for the outside part (``object_xy``: the whole object's top view)."""
+    """(Skeleton or None, why polar does not fit) for the outside part (``object_points``: the whole object's, downsampled)."""
     unfit = ""
-    if config.method == "auto" and (stub := stub_sections(down, box, config, object_xy)) is not None:
+    if config.method == "auto" and (stub := stub_sections(down, box, config, object_points)) is not None:
         raw_section = np.where(raw_voxel >= 0, stub[raw_voxel], -1)
         skeleton = from_sections(down, stub, raw, raw_section, footprint, False, "stub", camera_xy, config.sampling_correction, config.skeleton_smoothing)
         if skeleton is not None:
@@ -122,7 +122,7 @@ def perceive(frame: DepthFrame, box: Box, config: PerceptionConfig = PerceptionC
 
     out = ~down_inside
     remap = np.where(out, np.cumsum(out) - 1, -1)  # raw points outside whose voxel is inside: −1
-    skeleton, unfit = _skeleton(down[out], points[~inside], remap[voxel[~inside]], footprint[~inside], frame.camera_position[:2], box, config, down[:, :2])
+    skeleton, unfit = _skeleton(down[out], points[~inside], remap[voxel[~inside]], footprint[~inside], frame.camera_position[:2], box, config, down)
     # A stub is straight, and so is any outside part shorter than a stub's reach: the end of a
     # rod lying along a wall's rim, a sliver over it wider than it sticks out, gives the graph
     # a few sections only (PUF-700 in 300x220x80 on MuJoCo: 30 mm along the +x rim, 12 mm out).

@@ -6,8 +6,9 @@ polar rays from the box centre then run along it (their sections cut it lengthwi
 skeleton crosses it sideways: PEF-972's last look, 43° off), and the geodesic graph finds too
 few slices. A stub is straight over so short a length, so its axis is the line from its root
 (the band of points next to the box) to its tip (the band farthest from the box), and its
-sections are slices across it. A sliver over the rim, sticking out less than it is wide, has
-no such line: it is sliced across the direction of the rod it belongs to (``sliver_axis``).
+sections are slices across it. A sliver over the rim, sticking out less than half as far as it
+spreads along the wall, has no such line: it is sliced across the direction of the rod it
+belongs to (``sliver_axis``).
 """
 
 from __future__ import annotations
@@ -32,35 +33,49 @@ def outward_normal(points_xy: np.ndarray, box: Box) -> np.ndarray | None:
     return gap / size if size > 0 else None
 
 
-def sliver_axis(points_xy: np.ndarray, distance: np.ndarray, object_xy: np.ndarray, box: Box) -> np.ndarray | None:
-    """The rod's direction at an outside part that sticks out less far than it spreads along
-    the wall it crosses, from the object's points around it (inside the box too); None for
-    a part that is no sliver.
+def sliver_axis(points: np.ndarray, distance: np.ndarray, object_points: np.ndarray, box: Box) -> np.ndarray | None:
+    """The rod's direction at an outside part (n, 3) that sticks out less than half as far as
+    it spreads along the wall it crosses, from the object's points (m, 3) around it, inside the
+    box too; None for a part that is no sliver.
 
     Such a part is a rod over the rim by less than its width: its root and tip bands differ by
     a few millimetres of sampling, and the line between them swings by up to 60° (PUF-700 in
     300x220x80 on MuJoCo: an end 11 mm over the +x rim, 27 mm wide, its axis 58° off and the
     grasp across its flank, closed on nothing three times). The rod it belongs to shows its
-    direction: the principal axis of the object's points within twice the sliver's spread,
-    along the wall for a rod lying along the rim, across it for an end pushed over it, and
-    pointing from the rest of them to the sliver, towards the free end."""
-    normal = outward_normal(points_xy, box)
+    direction: the principal axis of the object's points within twice the sliver's spread
+    that rise more than halfway from the object's median top to the rim (the rod climbing to
+    the rim; the turns lying on the floor beside it run their own way: PEF-972's outer loop
+    along the −x wall swung its tail's axis 42°). It runs along the wall for a rod lying along
+    the rim, across it for an end pushed over it, and points from the rest of the rod to the
+    sliver, towards the free end. A tail crossing the wall obliquely sticks out farther than
+    half its spread (PEF-972's over the −x rim: 43 mm out, 50 mm along) and keeps its line."""
+    xy = points[:, :2]
+    normal = outward_normal(xy, box)
     if normal is None:
         return None
-    spread = float(np.ptp(points_xy @ np.array([-normal[1], normal[0]])))
+    spread = float(np.ptp(xy @ np.array([-normal[1], normal[0]])))
     if not float(np.ptp(distance)) < spread:
         return None
-    centre = points_xy.mean(axis=0)
-    near = object_xy[np.linalg.norm(object_xy - centre, axis=1) <= 2 * spread]
+    climbing = object_points[:, 2] > (float(np.median(object_points[:, 2])) + box.height_m) / 2
+    return rod_direction(xy, spread, object_points[climbing, :2])
+
+
+def rod_direction(part_xy: np.ndarray, spread_m: float, object_xy: np.ndarray) -> np.ndarray | None:
+    """The unit principal axis of the object's points within twice ``spread_m`` of a part's
+    centroid, pointing from the rest of them to the part; None with fewer than three."""
+    centre = part_xy.mean(axis=0)
+    near = object_xy[np.linalg.norm(object_xy - centre, axis=1) <= 2 * spread_m]
+    if len(near) < 3:
+        return None
     _, vectors = np.linalg.eigh(np.cov(near.T))
     axis = vectors[:, -1]
     return axis if axis @ (centre - near.mean(axis=0)) >= 0 else -axis  # away from the rest: to the free end
 
 
-def stub_sections(down: np.ndarray, box: Box, config: PerceptionConfig, object_xy: np.ndarray) -> np.ndarray | None:
+def stub_sections(down: np.ndarray, box: Box, config: PerceptionConfig, object_points: np.ndarray) -> np.ndarray | None:
     """Section index of each downsampled outside point along the stub's axis, root first;
     None when the outside part is no stub (it reaches farther than ``stub_max_m`` from its
-    root). ``object_xy`` is the whole object's downsampled top view, a sliver's axis is taken from."""
+    root). ``object_points`` are the whole object's downsampled points, a sliver's axis is taken from."""
     xy = down[:, :2]
     distance = outside_distance(xy, box)
     band = max(2 * config.voxel_m, 0.2 * float(distance.max() - distance.min()))
@@ -71,7 +86,7 @@ def stub_sections(down: np.ndarray, box: Box, config: PerceptionConfig, object_x
     # are the corners of a stub shorter than it is wide, and swung its axis by up to 60°.)
     tip = xy[distance >= distance.max() - band].mean(axis=0)
     axis = tip - root
-    along_rod = sliver_axis(xy, distance, object_xy, box)
+    along_rod = sliver_axis(down, distance, object_points, box)
     if along_rod is not None:
         axis = along_rod
         root = xy[np.argmin(xy @ axis)]  # its few sections counted from its innermost point
