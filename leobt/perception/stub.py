@@ -6,9 +6,9 @@ polar rays from the box centre then run along it (their sections cut it lengthwi
 skeleton crosses it sideways: PEF-972's last look, 43° off), and the geodesic graph finds too
 few slices. A stub is straight over so short a length, so its axis is the line from its root
 (the band of points next to the box) to its tip (the band farthest from the box), and its
-sections are slices across it. A sliver over the rim, sticking out less than half as far as it
-spreads along the wall, has no such line: it is sliced across the direction of the rod it
-belongs to (``sliver_axis``).
+sections are slices across it. A sliver over the rim, sticking out less far than it spreads
+along the wall, has no such line: it is sliced across the direction of the rod it belongs to
+(``sliver_axis``).
 """
 
 from __future__ import annotations
@@ -34,21 +34,22 @@ def outward_normal(points_xy: np.ndarray, box: Box) -> np.ndarray | None:
 
 
 def sliver_axis(points: np.ndarray, distance: np.ndarray, object_points: np.ndarray, box: Box) -> np.ndarray | None:
-    """The rod's direction at an outside part (n, 3) that sticks out less than half as far as
-    it spreads along the wall it crosses, from the object's points (m, 3) around it, inside the
-    box too; None for a part that is no sliver.
+    """The rod's direction at an outside part (n, 3) that sticks out less far than it spreads
+    along the wall it crosses, from the object's points (m, 3) around it, inside the box too;
+    None for a part that is no sliver.
 
-    Such a part is a rod over the rim by less than its width: its root and tip bands differ by
-    a few millimetres of sampling, and the line between them swings by up to 60° (PUF-700 in
-    300x220x80 on MuJoCo: an end 11 mm over the +x rim, 27 mm wide, its axis 58° off and the
-    grasp across its flank, closed on nothing three times). The rod it belongs to shows its
-    direction: the principal axis of the object's points within twice the sliver's spread
-    that rise more than halfway from the object's median top to the rim (the rod climbing to
-    the rim; the turns lying on the floor beside it run their own way: PEF-972's outer loop
-    along the −x wall swung its tail's axis 42°). It runs along the wall for a rod lying along
-    the rim, across it for an end pushed over it, and points from the rest of the rod to the
-    sliver, towards the free end. A tail crossing the wall obliquely sticks out farther than
-    half its spread (PEF-972's over the −x rim: 43 mm out, 50 mm along) and keeps its line."""
+    Such a part is most often a rod end over the rim by less than its width: its root and tip
+    bands differ by a few millimetres of sampling, and the line between them swings by up to
+    60° (PUF-700 in 300x220x80 on MuJoCo: an end 11 mm over the +x rim, 27 mm wide, its axis
+    58° off and the grasp across its flank, closed on nothing three times). The rod it belongs
+    to shows its direction: the principal axis of the object's points within twice the
+    sliver's spread that rise more than halfway from the object's median top to the rim (the
+    rod climbing to the rim; the turns lying on the floor beside it run their own way:
+    PEF-972's outer loop along the −x wall swung its tail's axis 42°). The axis runs along the
+    wall for a rod lying along the rim, across it for an end pushed over it, obliquely for a
+    tail crossing the rim (PEF-972's over the −x rim, 43 mm out and 50 mm along it, a sliver
+    by this rule too: 150-155° against the true 150°), and points from the rest of the rod to
+    the sliver, towards the free end."""
     xy = points[:, :2]
     normal = outward_normal(xy, box)
     if normal is None:

@@ -172,3 +172,29 @@ def test_an_end_pushed_over_a_rim_is_a_stub_across_the_wall(box):
         assert np.all(np.abs(result.skeleton[:, 1] - line[-1, 1]) < 0.006)
         assert np.linalg.norm(result.skeleton[-1, :2] - line[-1, :2]) < 0.016  # the tilted end face reaches past its centre
         assert abs(result.width_m / leo.width_m - 1) < 0.3
+
+
+def test_a_tail_over_a_rim_beside_a_turn_on_the_floor_keeps_its_own_direction(box):
+    """PEF-972's tail crosses the −x rim at 150°, 43 mm out and 50 mm along the wall, over the
+    outer loop's −x turn lying on the floor along the wall: a sliver by its spread, whose axis
+    comes from the rod climbing to the rim, not from the turn below it (with the turn's points,
+    42° off)."""
+    from leobt.perception.synthetic import Rod, render, top_view_camera
+
+    leo = parse_object("PEF-972")
+    lx = box.length_m / 2
+    heading = np.radians(150.0)
+    start = np.array([-0.04, -0.045])
+    reach = (lx + 0.043 + start[0]) / -np.cos(heading)  # to 43 mm beyond the wall's inner face
+    tail = straight_centreline(reach, tuple(start), heading, leo.width_m / 2)
+    tail[:, 2] += 0.9 * np.maximum(-0.06 - tail[:, 0], 0.0)  # climbing from x = −60 mm (MuJoCo: 0.9)
+    turn = straight_centreline(0.16, (-lx + leo.width_m / 2 + 0.002, -0.08), np.pi / 2, leo.width_m / 2)
+    K, T = top_view_camera()
+    for seed in (1, 2):
+        frame = render(K, T, (480, 640), [Rod(turn, leo.section), Rod(tail, leo.section)], box, seed=seed)
+        result = perceive(frame, box)
+        assert result.ok, result.reason
+        assert result.method == "stub"
+        chord = result.skeleton[-1, :2] - result.skeleton[0, :2]
+        error = np.degrees(np.arccos(np.dot(chord / np.linalg.norm(chord), [np.cos(heading), np.sin(heading)])))
+        assert error < 10.0
