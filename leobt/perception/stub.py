@@ -19,16 +19,19 @@ from leobt.catalog import Box
 from leobt.perception.config import PerceptionConfig
 
 
+def _gap(points_xy: np.ndarray, box: Box) -> np.ndarray:
+    """(n, 2) from the nearest point of the box footprint out to each point (0 inside it)."""
+    return np.sign(points_xy) * np.maximum(np.abs(points_xy) - [box.length_m / 2, box.width_m / 2], 0.0)
+
+
 def outside_distance(points_xy: np.ndarray, box: Box) -> np.ndarray:
     """Horizontal distance from points to the box footprint (0 inside it)."""
-    gap = np.maximum(np.abs(points_xy) - [box.length_m / 2, box.width_m / 2], 0.0)
-    return np.linalg.norm(gap, axis=1)
+    return np.linalg.norm(_gap(points_xy, box), axis=1)
 
 
 def outward_normal(points_xy: np.ndarray, box: Box) -> np.ndarray | None:
     """The unit mean direction from the box footprint out to the points (None if all lie inside)."""
-    half = np.array([box.length_m / 2, box.width_m / 2])
-    gap = (np.sign(points_xy) * np.maximum(np.abs(points_xy) - half, 0.0)).mean(axis=0)
+    gap = _gap(points_xy, box).mean(axis=0)
     size = float(np.linalg.norm(gap))
     return gap / size if size > 0 else None
 
@@ -83,17 +86,16 @@ def stub_sections(down: np.ndarray, box: Box, config: PerceptionConfig, object_p
     root = xy[distance <= distance.min() + band].mean(axis=0)
     if np.linalg.norm(xy - root, axis=1).max() > config.stub_max_m:
         return None
-    # The tip: the band of points farthest from the box. (The farthest points from the root
-    # are the corners of a stub shorter than it is wide, and swung its axis by up to 60°.)
-    tip = xy[distance >= distance.max() - band].mean(axis=0)
-    axis = tip - root
-    along_rod = sliver_axis(down, distance, object_points, box)
-    if along_rod is not None:
-        axis = along_rod
+    axis = sliver_axis(down, distance, object_points, box)
+    if axis is not None:
         root = xy[np.argmin(xy @ axis)]  # its few sections counted from its innermost point
-    if not np.linalg.norm(axis) > config.voxel_m:
-        return None
-    axis /= np.linalg.norm(axis)
+    else:
+        # The tip: the band of points farthest from the box. (The farthest points from the root
+        # are the corners of a stub shorter than it is wide, and swung its axis by up to 60°.)
+        axis = xy[distance >= distance.max() - band].mean(axis=0) - root
+        if not np.linalg.norm(axis) > config.voxel_m:
+            return None
+        axis /= np.linalg.norm(axis)
     along = (xy - root) @ axis
     count = config.min_sections + 3
     spacing = max(float(along.max()) / count, config.voxel_m)

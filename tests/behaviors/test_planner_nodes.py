@@ -13,6 +13,7 @@ from leobt.arms import Arm
 from leobt.catalog import parse_object
 from leobt.geometry.shape_difference import ShapeDifference
 from leobt.geometry.template import spiral_template
+from leobt.perception.config import PerceptionConfig
 from leobt.perception.hybrid_model import HybridModel
 from leobt.perception.pipeline import Perception
 
@@ -165,8 +166,6 @@ def test_a_short_part_outside_is_at_rest_when_its_points_stay_though_its_skeleto
     stays within the 3 mm tolerance; through the geodesic graph it swings by more between the
     two frames' noise, while its points' centroid stays within half of it. Moved 5 mm outward,
     both move by more: moving."""
-    from leobt.perception.config import PerceptionConfig
-
     backend = ScriptedBackend(scenario, frames=sliver_frames(scenario, outward_m))
     tree = tree_from_yaml("root:\n  object_at_rest: {interval_s: 0.5, tolerance_m: 0.003}\n", tmp_path, backend,
                           perception_config=PerceptionConfig(method=method))

@@ -6,7 +6,9 @@ from leobt.catalog import parse_object
 from leobt.geometry.correspondence import cumulative_length
 from leobt.perception import DepthFrame, PerceptionConfig, perceive
 from leobt.perception.graph import arc_length_on
-from leobt.perception.synthetic import arc_centreline, climb_along_wall, end_over_wall, resample, straight_centreline
+from leobt.perception.synthetic import (
+    Rod, arc_centreline, climb_along_wall, end_over_wall, render, resample, straight_centreline, top_view_camera,
+)
 
 from .conftest import frame_of
 
@@ -14,6 +16,12 @@ from .conftest import frame_of
 def _distance_to_line(points_xy: np.ndarray, line_xy: np.ndarray) -> np.ndarray:
     """Distance of points to a densely sampled polyline (its vertices)."""
     return np.min(np.linalg.norm(points_xy[:, None] - line_xy[None], axis=2), axis=1)
+
+
+def _heading_error_deg(skeleton: np.ndarray, heading_rad: float) -> float:
+    """Angle between a skeleton's first-to-last chord and a heading."""
+    chord = skeleton[-1, :2] - skeleton[0, :2]
+    return float(np.degrees(np.arccos(np.dot(chord / np.linalg.norm(chord), [np.cos(heading_rad), np.sin(heading_rad)]))))
 
 
 def _check_skeleton(result, leo, line, box):
@@ -136,9 +144,7 @@ def test_a_short_end_left_outside_is_a_straight_stub(box):
     result = perceive(frame_of(line, "PEF-972", seed=5), box)
     assert result.ok, result.reason
     assert result.method == "stub"
-    chord = result.skeleton[-1, :2] - result.skeleton[0, :2]
-    error = np.degrees(np.arccos(np.dot(chord / np.linalg.norm(chord), [np.cos(heading), np.sin(heading)])))
-    assert error < 8.0
+    assert _heading_error_deg(result.skeleton, heading) < 8.0
     assert np.linalg.norm(result.skeleton[-1, :2] - line[-1, :2]) < 0.012
 
 
@@ -170,7 +176,12 @@ def test_an_end_pushed_over_a_rim_is_a_stub_across_the_wall(box):
         chord = result.skeleton[-1, :2] - result.skeleton[0, :2]
         assert chord[0] > 3 * abs(chord[1])  # out across the +x wall
         assert np.all(np.abs(result.skeleton[:, 1] - line[-1, 1]) < 0.006)
-        assert np.linalg.norm(result.skeleton[-1, :2] - line[-1, :2]) < 0.016  # the tilted end face reaches past its centre
+        # Seen from above, the end face, tilted with the climb, reaches d_O/2·sin(tilt) past the
+        # centre line's end; the skeleton's end goes to the farthest points seen (within a voxel
+        # and the 2 mm the other end tests allow).
+        tilt = np.arctan2(line[-1, 2] - line[-2, 2], line[-1, 0] - line[-2, 0])
+        reach = leo.width_m / 2 * np.sin(tilt) + PerceptionConfig().voxel_m + 0.002
+        assert np.linalg.norm(result.skeleton[-1, :2] - line[-1, :2]) < reach
         assert abs(result.width_m / leo.width_m - 1) < 0.3
 
 
@@ -179,8 +190,6 @@ def test_a_tail_over_a_rim_beside_a_turn_on_the_floor_keeps_its_own_direction(bo
     outer loop's −x turn lying on the floor along the wall: a sliver by its spread, whose axis
     comes from the rod climbing to the rim, not from the turn below it (with the turn's points,
     42° off)."""
-    from leobt.perception.synthetic import Rod, render, top_view_camera
-
     leo = parse_object("PEF-972")
     lx = box.length_m / 2
     heading = np.radians(150.0)
@@ -195,6 +204,4 @@ def test_a_tail_over_a_rim_beside_a_turn_on_the_floor_keeps_its_own_direction(bo
         result = perceive(frame, box)
         assert result.ok, result.reason
         assert result.method == "stub"
-        chord = result.skeleton[-1, :2] - result.skeleton[0, :2]
-        error = np.degrees(np.arccos(np.dot(chord / np.linalg.norm(chord), [np.cos(heading), np.sin(heading)])))
-        assert error < 10.0
+        assert _heading_error_deg(result.skeleton, heading) < 10.0
